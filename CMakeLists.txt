@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.20)
+project(quadsim VERSION 0.1.0 LANGUAGES C)
+
+# Scalar type of core/ and hal/, fixed at configure time (core/include/qs/scalar.h).
+set(QS_SCALAR "double" CACHE STRING "Scalar type of the core: double or float")
+set_property(CACHE QS_SCALAR PROPERTY STRINGS double float)
+if(NOT QS_SCALAR MATCHES "^(double|float)$")
+  message(FATAL_ERROR "QS_SCALAR must be 'double' or 'float', not '${QS_SCALAR}'")
+endif()
+option(QS_WERROR "Treat warnings as errors" OFF)
+option(QS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(QS_BUILD_TOOLS "Build the quadsim command (host only)" ON)
+option(QS_BUILD_TESTS "Build the test suite (host only)" ON)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+# Flags every target gets. -ffp-contract=off: no fused multiply-add behind our back,
+# so host and target round identically; never -ffast-math (it reorders sums).
+add_library(qs_flags INTERFACE)
+target_compile_options(qs_flags INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion
+  -Wstrict-prototypes -Wmissing-prototypes -Wundef -Wcast-qual -Wvla
+  -ffp-contract=off -fno-math-errno)
+if(QS_WERROR)
+  target_compile_options(qs_flags INTERFACE -Werror)
+endif()
+if(QS_SANITIZE)
+  target_compile_options(qs_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(qs_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(hal)
+if(QS_BUILD_TOOLS AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(platform/posix)
+  add_subdirectory(tools)
+  if(QS_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+endif()

@@ -1,0 +1,22 @@
+# core: pure computation (scalar layer, parameters, mixer, models, RK4).
+if(QS_SCALAR STREQUAL "float")
+  set(QS_SCALAR_FLOAT 1)
+else()
+  set(QS_SCALAR_FLOAT 0)
+endif()
+configure_file(include/qs/config.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/qs/config.h @ONLY)
+
+add_library(qs_core STATIC
+  src/error.c
+  src/params.c
+  src/mixer.c
+  src/rk4.c
+  src/model_paper.c
+  src/vehicle.c)
+target_include_directories(qs_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_link_libraries(qs_core PRIVATE qs_flags)
+if(NOT CMAKE_CROSSCOMPILING)
+  target_link_libraries(qs_core PUBLIC m)
+endif()
