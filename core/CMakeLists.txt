@@ -11,6 +11,7 @@ add_library(qs_core STATIC
   src/params.c
   src/mixer.c
   src/rk4.c
+  src/rotor_lag.c
   src/model_paper.c
   src/vehicle.c)
 target_include_directories(qs_core PUBLIC

@@ -1,0 +1,25 @@
+/*
+ * Error codes of the whole project: 0 is success, every failure a distinct negative value
+ * (littlefs style). qs_strerror() names each one; the CLI turns them into one stderr line.
+ */
+#ifndef QS_ERROR_H
+#define QS_ERROR_H
+
+typedef enum qs_err {
+    QS_OK = 0,
+    QS_ERR_ARG = -1,              /* NULL pointer or a value outside the documented range */
+    QS_ERR_NONFINITE = -2,        /* NaN or infinity where a finite number is needed */
+    QS_ERR_NONPOSITIVE = -3,      /* must be > 0 */
+    QS_ERR_NEGATIVE = -4,         /* must be >= 0 */
+    QS_ERR_IDLE_GE_MAX = -5,      /* omega_idle_rad_s must be below omega_max_rad_s */
+    QS_ERR_EXPO_RANGE = -6,       /* thrust_expo must lie in [0, 1] */
+    QS_ERR_INERTIA_TRIANGLE = -7, /* a principal moment exceeds the sum of the other two */
+    QS_ERR_UNKNOWN_NAME = -8,     /* no preset, frame, model or state of that name */
+    QS_ERR_STEP_UNSTABLE = -9,    /* dt too large for RK4 on the motor lag (dt > 2.78 tau) */
+    QS_ERR_GEOMETRY = -10         /* rotor table cannot give roll, pitch and yaw torque */
+} qs_err;
+
+/* Short English description of code, never NULL ("unknown error" for other values). */
+const char *qs_strerror(int code);
+
+#endif /* QS_ERROR_H */

@@ -1,0 +1,89 @@
+/*
+ * Vehicle parameters in SI units, the named presets, and their validation.
+ *
+ * The parameter-file parser lives outside core/ (platform/posix/param_file.h); core only
+ * ever receives a filled struct. qs_param_keys[] is the one list of keys, used by the
+ * parser, the dump and the tests alike.
+ */
+#ifndef QS_PARAMS_H
+#define QS_PARAMS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "qs/error.h"
+#include "qs/scalar.h"
+
+typedef struct qs_params {
+    qs_scalar mass_kg;              /* M, > 0 */
+    qs_scalar ixx_kg_m2;            /* Ix, principal moment about body x, > 0 */
+    qs_scalar iyy_kg_m2;            /* Iy, > 0 */
+    qs_scalar izz_kg_m2;            /* Iz, > 0 */
+    qs_scalar arm_m;                /* l: rotor offset along each body axis (paper eq. 4), > 0 */
+    qs_scalar thrust_coeff_n_s2;    /* b: T_i = b Omega_i^2, > 0 */
+    qs_scalar drag_coeff_n_m_s2;    /* d: Q_i = d Omega_i^2, >= 0 */
+    qs_scalar rotor_inertia_kg_m2;  /* Jr: polar moment of one rotor, >= 0 */
+    qs_scalar gravity_m_s2;         /* g, acts along world -z, >= 0 */
+    qs_scalar omega_max_rad_s;      /* rotor speed at full command, > omega_idle */
+    qs_scalar omega_idle_rad_s;     /* rotor speed of an armed motor at the smallest command, >= 0 */
+    qs_scalar motor_tau_up_s;       /* first-order lag while speeding up, >= 0 (0 = ideal) */
+    qs_scalar motor_tau_down_s;     /* first-order lag while slowing down, >= 0 (0 = ideal) */
+    qs_scalar thrust_expo;          /* e in [0, 1]: thrust fraction (1-e) c + e c^2 */
+} qs_params;
+
+/* One entry of the key table: file key (unit in the name) and where it sits in qs_params. */
+typedef struct qs_param_key {
+    const char *name;    /* e.g. "mass_kg" */
+    size_t offset;       /* offsetof(qs_params, field) */
+    const char *comment; /* one-line meaning, for the dump */
+} qs_param_key;
+
+#define QS_PARAM_KEY_COUNT 14
+extern const qs_param_key qs_param_keys[QS_PARAM_KEY_COUNT];
+
+/* Field of p named by key k (k < QS_PARAM_KEY_COUNT). */
+qs_scalar *qs_params_field(qs_params *p, size_t k);
+qs_scalar qs_params_get(const qs_params *p, size_t k);
+
+/* Index of key name in qs_param_keys, or -1. */
+int qs_params_key_index(const char *name);
+
+/* Presets by name; NULL-terminated list of the names. */
+extern const char *const qs_param_preset_names[];
+
+/*
+ * Fill out with the named preset. "paper-table1": Table 1 of the seed paper read in SI
+ * units (see README "The paper model"), plus its motor. Returns QS_OK, QS_ERR_UNKNOWN_NAME
+ * (out untouched) or QS_ERR_ARG.
+ */
+qs_err qs_params_preset(const char *name, qs_params *out);
+
+/* Validation findings: every problem found, not only the first. */
+#define QS_PARAMS_MAX_PROBLEMS 24
+typedef struct qs_param_problem {
+    qs_err code;      /* what is wrong */
+    const char *key;  /* the key it concerns (first of several for cross-field checks) */
+    bool warning;     /* true: reported but allowed (non-strict mode) */
+} qs_param_problem;
+
+typedef struct qs_params_report {
+    qs_param_problem items[QS_PARAMS_MAX_PROBLEMS];
+    size_t count;     /* entries used in items */
+    size_t errors;    /* entries with warning == false */
+} qs_params_report;
+
+/*
+ * Check p: non-finite values; mass, inertia, arm, b <= 0; d, Jr, g, tau, idle < 0;
+ * omega_idle >= omega_max; expo outside [0, 1]; inertia triangle inequality (a warning
+ * unless strict; the paper preset violates it: Iz = 3.086 > Ix + Iy). rep may be NULL.
+ * Returns QS_OK when there is no error (warnings allowed), else the first error's code.
+ */
+qs_err qs_params_validate(const qs_params *p, bool strict, qs_params_report *rep);
+
+/* Exact hover rotor speed of all four rotors, sqrt(M g / (4 b)) rad/s (valid p). */
+qs_scalar qs_params_hover_omega_rad_s(const qs_params *p);
+
+/* Thrust-to-weight ratio at full command: 4 b omega_max^2 / (M g) (valid p, g > 0). */
+qs_scalar qs_params_thrust_to_weight(const qs_params *p);
+
+#endif /* QS_PARAMS_H */

@@ -1,0 +1,57 @@
+/*
+ * First-order motor lag, integrated as part of every model's state:
+ *
+ *   dOmega_i/dt = (Omega_cmd_i - Omega_i) / tau,   tau = tau_up if Omega_cmd_i > Omega_i
+ *                                                  else tau_down
+ *
+ * The time constant is chosen once per step from the sign at the start of the step and
+ * held over it (like the inputs), so the right-hand side is smooth inside a step and RK4
+ * keeps its order. tau = 0 means an ideal motor in that direction: Omega_i jumps to the
+ * command at the start of the step.
+ */
+#ifndef QS_ROTOR_LAG_H
+#define QS_ROTOR_LAG_H
+
+#include "qs/error.h"
+#include "qs/mixer.h"
+#include "qs/params.h"
+#include "qs/scalar.h"
+
+typedef struct qs_rotor_lag {
+    qs_scalar inv_tau_up_1_s;   /* 1/tau_up, 0 for an ideal motor */
+    qs_scalar inv_tau_down_1_s; /* 1/tau_down, 0 for an ideal motor */
+    bool ideal_up, ideal_down;
+} qs_rotor_lag;
+
+/* What the model's right-hand side sees of the motors during one step. */
+typedef struct qs_rotor_input {
+    qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT]; /* steady-state target speed */
+    qs_scalar rate_1_s[QS_ROTOR_COUNT];        /* 1/tau selected for this step */
+} qs_rotor_input;
+
+/*
+ * From p's motor_tau_up_s / motor_tau_down_s. Also checks the step: RK4 on the lag is
+ * stable only for h/tau < 2.785 (the real stability bound of RK4), so dt_s >= 2.78 tau
+ * gives QS_ERR_STEP_UNSTABLE.
+ */
+qs_err qs_rotor_lag_init(qs_rotor_lag *lag, const qs_params *p, qs_scalar dt_s);
+
+/*
+ * Before a step: choose each rotor's rate and snap ideal rotors to their command.
+ * omega_rad_s (the state's rotor speeds) may be written.
+ */
+static inline void qs_rotor_lag_prepare(const qs_rotor_lag *lag, qs_scalar omega_rad_s[QS_ROTOR_COUNT],
+                                        const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT],
+                                        qs_rotor_input *in)
+{
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        const qs_scalar cmd = omega_cmd_rad_s[i];
+        const bool up = cmd > omega_rad_s[i];
+        in->omega_cmd_rad_s[i] = cmd;
+        if (up ? lag->ideal_up : lag->ideal_down)
+            omega_rad_s[i] = cmd;
+        in->rate_1_s[i] = up ? lag->inv_tau_up_1_s : lag->inv_tau_down_1_s;
+    }
+}
+
+#endif /* QS_ROTOR_LAG_H */

@@ -1,0 +1,66 @@
+/*
+ * A vehicle: one model, its motor lag, its integrator and its state, in one caller-owned
+ * struct (no allocation, no globals). This is what a fixed-step loop steps.
+ *
+ *   qs_params p;  qs_params_preset("paper-table1", &p);
+ *   qs_frame f;   qs_frame_preset(QS_FRAME_PAPER, &p, &f);
+ *   qs_vehicle v; qs_vehicle_init(&v, QS_MODEL_PAPER, &p, &f, QS_K(0.001));
+ *   loop: qs_vehicle_step(&v, omega_cmd_rad_s); read v.x[...]
+ */
+#ifndef QS_VEHICLE_H
+#define QS_VEHICLE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "qs/error.h"
+#include "qs/mixer.h"
+#include "qs/model_paper.h"
+#include "qs/params.h"
+#include "qs/rk4.h"
+#include "qs/rotor_lag.h"
+#include "qs/scalar.h"
+
+typedef enum qs_model_id {
+    QS_MODEL_PAPER = 0, /* the seed paper's model, qs/model_paper.h */
+    QS_MODEL_COUNT
+} qs_model_id;
+
+/* "paper", indexed by qs_model_id. */
+extern const char *const qs_model_names[QS_MODEL_COUNT];
+
+/* Model id of name; QS_ERR_UNKNOWN_NAME if none. */
+qs_err qs_model_by_name(const char *name, qs_model_id *out);
+
+/* Number of states of model id (paper: 16), 0 for an unknown id. */
+size_t qs_model_state_size(qs_model_id id);
+
+/* Name of state i of model id as the CLI's --ic accepts it ("x", "dphi", "omega1"), or NULL. */
+const char *qs_model_state_name(qs_model_id id, size_t i);
+
+/* Index of the first rotor speed in model id's state. */
+size_t qs_model_rotor_index(qs_model_id id);
+
+typedef struct qs_vehicle {
+    qs_model_id model;
+    union {
+        qs_paper_model paper;
+    } m;
+    qs_rotor_lag lag;
+    qs_rk4 rk4;
+    qs_scalar x[QS_STATE_MAX]; /* state, model's order; free to read and to set between steps */
+    uint64_t steps;            /* steps taken since init; t = steps * dt */
+} qs_vehicle;
+
+/*
+ * Set v up for model id with validated parameters p, rotor table f and step dt_s (s, > 0).
+ * The state starts at rest: all zeros (rotors stopped). Returns QS_OK or an error:
+ * QS_ERR_ARG, QS_ERR_UNKNOWN_NAME (id), qs_rk4_init / qs_rotor_lag_init / model errors.
+ */
+qs_err qs_vehicle_init(qs_vehicle *v, qs_model_id id, const qs_params *p, const qs_frame *f,
+                       qs_scalar dt_s);
+
+/* One step with rotor speed commands omega_cmd_rad_s[4] (steady-state targets, >= 0). */
+void qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT]);
+
+#endif /* QS_VEHICLE_H */

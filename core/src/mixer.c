@@ -1,0 +1,115 @@
+#include "qs/mixer.h"
+
+#include <stddef.h>
+#include <string.h>
+
+const char *const qs_frame_names[QS_FRAME_COUNT] = {
+    "paper",
+    "betaflight-quadx",
+    "px4-quadx",
+};
+
+qs_err qs_frame_by_name(const char *name, qs_frame_id *out)
+{
+    if (name == NULL || out == NULL)
+        return QS_ERR_ARG;
+    for (int i = 0; i < QS_FRAME_COUNT; i++) {
+        if (strcmp(qs_frame_names[i], name) == 0) {
+            *out = (qs_frame_id)i;
+            return QS_OK;
+        }
+    }
+    return QS_ERR_UNKNOWN_NAME;
+}
+
+/* Corners as signs of (x, y): front-left, rear-left, rear-right, front-right. */
+typedef struct {
+    int8_t sx, sy, spin;
+} corner;
+
+static const corner layouts[QS_FRAME_COUNT][QS_ROTOR_COUNT] = {
+    /* paper eq. (4): 1 FL ccw, 2 RL cw, 3 RR ccw, 4 FR cw */
+    { { +1, +1, +1 }, { -1, +1, -1 }, { -1, -1, +1 }, { +1, -1, -1 } },
+    /* Betaflight mixerQuadX order REAR_R, FRONT_R, REAR_L, FRONT_L; default spin cw, ccw, ccw, cw */
+    { { -1, -1, -1 }, { +1, -1, +1 }, { -1, +1, +1 }, { +1, +1, -1 } },
+    /* PX4 quad_x: front_right ccw, rear_left ccw, front_left cw, rear_right cw */
+    { { +1, -1, +1 }, { -1, +1, +1 }, { +1, +1, -1 }, { -1, -1, -1 } },
+};
+
+qs_err qs_frame_preset(qs_frame_id id, const qs_params *p, qs_frame *out)
+{
+    if (p == NULL || out == NULL || (int)id < 0 || id >= QS_FRAME_COUNT)
+        return QS_ERR_ARG;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        const corner *c = &layouts[id][i];
+        qs_rotor *r = &out->rotor[i];
+        r->x_m = c->sx > 0 ? p->arm_m : -p->arm_m;
+        r->y_m = c->sy > 0 ? p->arm_m : -p->arm_m;
+        r->spin = c->spin;
+        r->thrust_coeff_n_s2 = p->thrust_coeff_n_s2;
+        r->drag_coeff_n_m_s2 = p->drag_coeff_n_m_s2;
+    }
+    return QS_OK;
+}
+
+/* Determinant of a 4x4 matrix by cofactor expansion (init only). */
+static qs_scalar det4(const qs_scalar a[4][4])
+{
+    qs_scalar det = 0;
+    for (int c = 0; c < 4; c++) {
+        qs_scalar minor[3][3];
+        for (int i = 1; i < 4; i++) {
+            int mj = 0;
+            for (int j = 0; j < 4; j++) {
+                if (j != c)
+                    minor[i - 1][mj++] = a[i][j];
+            }
+        }
+        qs_scalar m3 = minor[0][0] * (minor[1][1] * minor[2][2] - minor[1][2] * minor[2][1]) -
+                       minor[0][1] * (minor[1][0] * minor[2][2] - minor[1][2] * minor[2][0]) +
+                       minor[0][2] * (minor[1][0] * minor[2][1] - minor[1][1] * minor[2][0]);
+        det += (c % 2 == 0 ? a[0][c] : -a[0][c]) * m3;
+    }
+    return det;
+}
+
+qs_err qs_mixer_init(qs_mixer *m, const qs_frame *f)
+{
+    if (m == NULL || f == NULL)
+        return QS_ERR_ARG;
+    qs_scalar mat[4][4];
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        const qs_rotor *r = &f->rotor[i];
+        if (!qs_isfinite(r->x_m) || !qs_isfinite(r->y_m) || !qs_isfinite(r->thrust_coeff_n_s2) ||
+            !qs_isfinite(r->drag_coeff_n_m_s2))
+            return QS_ERR_NONFINITE;
+        if (!(r->thrust_coeff_n_s2 > 0))
+            return QS_ERR_NONPOSITIVE;
+        if (r->drag_coeff_n_m_s2 < 0)
+            return QS_ERR_NEGATIVE;
+        if (r->spin != 1 && r->spin != -1)
+            return QS_ERR_ARG;
+        const qs_scalar s = r->spin > 0 ? QS_K(1.0) : QS_K(-1.0);
+        mat[0][i] = r->thrust_coeff_n_s2;
+        mat[1][i] = r->y_m * r->thrust_coeff_n_s2;
+        mat[2][i] = -r->x_m * r->thrust_coeff_n_s2;
+        mat[3][i] = -s * r->drag_coeff_n_m_s2;
+        m->spin[i] = s;
+    }
+    for (int k = 0; k < 4; k++) {
+        qs_scalar scale = 0;
+        for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+            if (qs_abs(mat[k][i]) > scale)
+                scale = qs_abs(mat[k][i]);
+        }
+        if (!(scale > 0))
+            return QS_ERR_GEOMETRY;
+        m->scale[k] = scale;
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            m->coef[k][i] = mat[k][i] / scale;
+    }
+    /* Singular if the normalised rows are dependent (scale-free test). */
+    if (!(qs_abs(det4((const qs_scalar(*)[4])m->coef)) > QS_K(1e-6)))
+        return QS_ERR_GEOMETRY;
+    return QS_OK;
+}

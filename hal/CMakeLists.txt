@@ -1,0 +1,5 @@
+add_library(qs_hal STATIC
+  src/esc.c
+  src/motor.c)
+target_include_directories(qs_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(qs_hal PUBLIC qs_core PRIVATE qs_flags)

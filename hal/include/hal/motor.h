@@ -1,0 +1,31 @@
+/*
+ * Motor map: ESC command c in [0, 1] -> steady-state rotor speed Omega_ss (rad/s), the
+ * target of the motor lag integrated by the model (qs/rotor_lag.h):
+ *
+ *   Omega_ss = 0                                                     c = 0 (stopped)
+ *   Omega_ss = omega_idle + (omega_max - omega_idle) sqrt((1 - e) c + e c^2)   0 < c <= 1
+ *
+ * e = thrust_expo: e = 1 makes rotor speed linear in c (open-loop BLDC), e = 0 makes the
+ * thrust above idle linear in c (ArduPilot MOT_THST_EXPO / PX4 THR_MDL_FAC style).
+ */
+#ifndef HAL_MOTOR_H
+#define HAL_MOTOR_H
+
+#include "qs/error.h"
+#include "qs/params.h"
+#include "qs/scalar.h"
+
+typedef struct hal_motor_map {
+    qs_scalar omega_idle_rad_s;
+    qs_scalar omega_span_rad_s; /* omega_max - omega_idle */
+    qs_scalar expo;             /* e */
+    qs_scalar one_minus_expo;   /* 1 - e */
+} hal_motor_map;
+
+/* From validated parameters p. QS_ERR_ARG for NULL. */
+qs_err hal_motor_map_init(hal_motor_map *map, const qs_params *p);
+
+/* Omega_ss for command c; c is clamped to [0, 1] (NaN -> 0). */
+qs_scalar hal_motor_omega_ss(const hal_motor_map *map, qs_scalar c);
+
+#endif /* HAL_MOTOR_H */
