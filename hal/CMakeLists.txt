@@ -1,5 +1,6 @@
 add_library(qs_hal STATIC
   src/esc.c
-  src/motor.c)
+  src/motor.c
+  src/loop.c)
 target_include_directories(qs_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(qs_hal PUBLIC qs_core PRIVATE qs_flags)

@@ -20,6 +20,8 @@ typedef struct hal_motor_map {
     qs_scalar omega_span_rad_s; /* omega_max - omega_idle */
     qs_scalar expo;             /* e */
     qs_scalar one_minus_expo;   /* 1 - e */
+    qs_scalar omega_max_rad_s;  /* returned exactly at c = 1 and never exceeded (idle + span
+                                   can round one ulp away from omega_max) */
 } hal_motor_map;
 
 /* From validated parameters p. QS_ERR_ARG for NULL. */

@@ -1,0 +1,41 @@
+/*
+ * The host simulation as a platform (hal/platform.h): simulated time (t = steps * dt, no
+ * wall clock, so runs are reproducible), fixed per-channel inputs (what a flight
+ * controller sending a constant command would send every loop), and a CSV sink.
+ */
+#ifndef POSIX_SIM_PLATFORM_H
+#define POSIX_SIM_PLATFORM_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "hal/platform.h"
+#include "qs/vehicle.h"
+
+typedef struct posix_sim {
+    double dt_s;
+    uint64_t total_steps;  /* the run's length; the last step is always written */
+    uint64_t every;        /* write the t = 0 row, then every N-th step */
+    hal_input input[QS_ROTOR_COUNT];
+    bool has_input;        /* false: read_input reports nothing new */
+    const qs_vehicle *vehicle; /* its step count is the clock */
+    FILE *out;             /* CSV sink, NULL for none */
+    uint64_t rows;         /* rows written */
+    hal_platform platform; /* filled by posix_sim_init, context = this struct */
+} posix_sim;
+
+/* Set up; every >= 1. The struct must not move afterwards (platform.context points to it). */
+void posix_sim_init(posix_sim *sim, const qs_vehicle *v, double dt_s, uint64_t total_steps,
+                    uint64_t every, FILE *out);
+
+/* CSV header line of model id (column names with units). */
+void posix_csv_header(FILE *f, qs_model_id id);
+
+/* One CSV row of v at t = v->steps * dt_s, every value as %.17g. */
+void posix_csv_row(FILE *f, const qs_vehicle *v, double dt_s);
+
+/* The publish callback: writes the row when the step is due. */
+int posix_sim_publish(void *context, const qs_vehicle *v);
+
+#endif /* POSIX_SIM_PLATFORM_H */

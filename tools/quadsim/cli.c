@@ -1,0 +1,151 @@
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "posix/param_file.h"
+
+static int vfail(int code, const char *cmd, const char *fmt, va_list ap)
+{
+    char msg[1024];
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    fprintf(stderr, "quadsim%s%s: %s\n", cmd ? " " : "", cmd ? cmd : "", msg);
+    return code;
+}
+
+int cli_fail(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int rc = vfail(CLI_EXIT_USAGE, cmd, fmt, ap);
+    va_end(ap);
+    return rc;
+}
+
+int cli_fail_runtime(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int rc = vfail(CLI_EXIT_RUNTIME, cmd, fmt, ap);
+    va_end(ap);
+    return rc;
+}
+
+bool cli_opt_value(int argc, char **argv, int *i, const char *opt, const char **value,
+                   bool *missing)
+{
+    const char *a = argv[*i];
+    size_t n = strlen(opt);
+    if (strncmp(a, opt, n) != 0)
+        return false;
+    *missing = false;
+    if (a[n] == '=') {
+        *value = a + n + 1;
+        *i += 1;
+        return true;
+    }
+    if (a[n] != '\0')
+        return false;
+    if (*i + 1 >= argc) {
+        *value = NULL;
+        *missing = true;
+        *i += 1;
+        return true;
+    }
+    *value = argv[*i + 1];
+    *i += 2;
+    return true;
+}
+
+int cli_parse_double(const char *s, double *out)
+{
+    if (s == NULL || *s == '\0')
+        return -1;
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || !isfinite(v) || (errno == ERANGE && fabs(v) > 1.0))
+        return -1;
+    *out = v;
+    return 0;
+}
+
+int cli_parse_u64(const char *s, uint64_t lo, uint64_t hi, uint64_t *out)
+{
+    if (s == NULL || *s < '0' || *s > '9')
+        return -1;
+    char *end = NULL;
+    errno = 0;
+    unsigned long long v = strtoull(s, &end, 10);
+    if (*end != '\0' || errno == ERANGE || v < lo || v > hi)
+        return -1;
+    *out = (uint64_t)v;
+    return 0;
+}
+
+int cli_parse_list(const char *s, double *out, int n, char *bad, size_t bad_size)
+{
+    int count = 0;
+    const char *p = s;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        char item[128];
+        if (len >= sizeof item)
+            len = sizeof item - 1;
+        memcpy(item, p, len);
+        item[len] = '\0';
+        double v;
+        if (cli_parse_double(item, &v) != 0) {
+            snprintf(bad, bad_size, "%s", item);
+            return -1;
+        }
+        if (count < n)
+            out[count] = v;
+        count++;
+        if (comma == NULL)
+            break;
+        p = comma + 1;
+    }
+    return count;
+}
+
+int cli_load_params(const char *cmd, const char *preset, const char *file, bool strict,
+                    qs_params *out)
+{
+    if (preset != NULL && file != NULL)
+        return cli_fail(cmd, "--preset and --params exclude each other");
+    const char *name = preset != NULL ? preset : "paper-table1";
+    if (qs_params_preset(file != NULL ? "paper-table1" : name, out) != QS_OK) {
+        char list[256] = "";
+        for (int k = 0; qs_param_preset_names[k] != NULL; k++) {
+            strncat(list, k ? ", " : "", sizeof list - strlen(list) - 1);
+            strncat(list, qs_param_preset_names[k], sizeof list - strlen(list) - 1);
+        }
+        return cli_fail(cmd, "unknown preset '%s' (known: %s)", name, list);
+    }
+    if (file != NULL) {
+        char msg[POSIX_MSG_MAX];
+        if (posix_param_load(file, strict, out, msg) != 0)
+            return cli_fail(cmd, "%s", msg);
+        return 0;
+    }
+    qs_params_report rep;
+    if (qs_params_validate(out, strict, &rep) != QS_OK) {
+        for (size_t k = 0; k < rep.count; k++) {
+            if (!rep.items[k].warning)
+                return cli_fail(cmd, "preset %s: %s %s", name, rep.items[k].key,
+                                qs_strerror(rep.items[k].code));
+        }
+    }
+    return 0;
+}
+
+bool cli_is_help(const char *arg)
+{
+    return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0;
+}

@@ -1,0 +1,58 @@
+/* Shared pieces of the quadsim subcommands: option matching, number lists, errors. */
+#ifndef QUADSIM_CLI_H
+#define QUADSIM_CLI_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "qs/mixer.h"
+#include "qs/params.h"
+#include "qs/vehicle.h"
+
+/* Exit codes: 0 ok, 1 run-time failure (I/O), 2 bad input. */
+#define CLI_EXIT_OK 0
+#define CLI_EXIT_RUNTIME 1
+#define CLI_EXIT_USAGE 2
+
+/* Print "quadsim CMD: message" on stderr (one line) and return CLI_EXIT_USAGE. */
+int cli_fail(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Same, for run-time failures: returns CLI_EXIT_RUNTIME. */
+int cli_fail_runtime(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/*
+ * Does argv[*i] name option opt ("--dt")? Accepts "--dt VALUE" and "--dt=VALUE"; on a
+ * match *value is set (NULL with *missing true when the value is absent) and *i advanced
+ * past what was used.
+ */
+bool cli_opt_value(int argc, char **argv, int *i, const char *opt, const char **value,
+                   bool *missing);
+
+/* A finite double, the whole string. 0 or -1. */
+int cli_parse_double(const char *s, double *out);
+
+/* A whole number in [lo, hi], the whole string. 0 or -1. */
+int cli_parse_u64(const char *s, uint64_t lo, uint64_t hi, uint64_t *out);
+
+/* Exactly n comma-separated finite numbers. Returns the count found (may differ from n), -1 if malformed (*bad names the bad item). */
+int cli_parse_list(const char *s, double *out, int n, char *bad, size_t bad_size);
+
+/* Parameter set from --preset NAME or --params FILE (at most one; default paper-table1). */
+int cli_load_params(const char *cmd, const char *preset, const char *file, bool strict,
+                    qs_params *out);
+
+/* Is this the help option? */
+bool cli_is_help(const char *arg);
+
+/* Subcommands: return the exit code. argv[0] is the subcommand name. */
+int cmd_run(int argc, char **argv);
+int cmd_params(int argc, char **argv);
+int cmd_bench(int argc, char **argv);
+int cmd_fig2(int argc, char **argv);
+
+/* The plain-C reference integration for the benchmark (tools/quadsim/baseline.c). */
+void baseline_paper_run(const qs_params *p, const double omega_rad_s[4], double dt_s,
+                        uint64_t steps, double x[16]);
+
+#endif

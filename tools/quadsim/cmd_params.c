@@ -1,0 +1,75 @@
+/* quadsim params: print a parameter set in the file format, then derived figures. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "posix/param_file.h"
+
+static const char help[] =
+    "usage: quadsim params [--preset NAME | --params FILE] [--strict]\n"
+    "\n"
+    "Print the parameter set in the parameter-file format (reading the output back with\n"
+    "--params prints it identically), then derived figures and validation warnings as\n"
+    "'#' comments. Default: --preset paper-table1. --strict makes the inertia triangle\n"
+    "inequality an error. Presets: paper-table1.\n";
+
+#define CMD "params"
+
+static int take(const char *opt, const char *value, bool missing, const char **slot)
+{
+    if (missing)
+        return cli_fail(CMD, "%s needs a value", opt);
+    if (*slot != NULL)
+        return cli_fail(CMD, "%s given twice", opt);
+    *slot = value;
+    return 0;
+}
+
+int cmd_params(int argc, char **argv)
+{
+    const char *preset = NULL, *file = NULL;
+    bool strict = false;
+    int rc, i = 1;
+    while (i < argc) {
+        const char *value;
+        bool missing;
+        if (cli_is_help(argv[i])) {
+            fputs(help, stdout);
+            return CLI_EXIT_OK;
+        }
+        if (strcmp(argv[i], "--strict") == 0) {
+            strict = true;
+            i++;
+        } else if (cli_opt_value(argc, argv, &i, "--preset", &value, &missing)) {
+            if ((rc = take("--preset", value, missing, &preset)) != 0)
+                return rc;
+        } else if (cli_opt_value(argc, argv, &i, "--params", &value, &missing)) {
+            if ((rc = take("--params", value, missing, &file)) != 0)
+                return rc;
+        } else if (argv[i][0] == '-') {
+            return cli_fail(CMD, "unknown option '%s' (see quadsim params --help)", argv[i]);
+        } else {
+            return cli_fail(CMD, "unexpected argument '%s' (see quadsim params --help)", argv[i]);
+        }
+    }
+    qs_params p;
+    rc = cli_load_params(CMD, preset, file, strict, &p);
+    if (rc != 0)
+        return rc;
+
+    printf("# quadsim parameter set (SI units; key = value)\n");
+    for (size_t k = 0; k < QS_PARAM_KEY_COUNT; k++) {
+        char num[64];
+        posix_format_scalar(qs_params_get(&p, k), num, sizeof num);
+        printf("%-20s = %-24s # %s\n", qs_param_keys[k].name, num, qs_param_keys[k].comment);
+    }
+    printf("# derived: hover rotor speed %.6g rad/s (sqrt(M g / 4 b), all four rotors)\n",
+           (double)qs_params_hover_omega_rad_s(&p));
+    printf("# derived: thrust-to-weight %.4g at omega_max\n", (double)qs_params_thrust_to_weight(&p));
+    qs_params_report rep;
+    (void)qs_params_validate(&p, false, &rep);
+    for (size_t k = 0; k < rep.count; k++)
+        printf("# warning: %s %s\n", rep.items[k].key, qs_strerror(rep.items[k].code));
+    fflush(stdout);
+    return ferror(stdout) ? cli_fail_runtime(CMD, "write error on standard output") : CLI_EXIT_OK;
+}

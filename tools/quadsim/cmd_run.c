@@ -1,0 +1,329 @@
+/* quadsim run: simulate one vehicle and write its state as CSV. */
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "hal/esc.h"
+#include "hal/loop.h"
+#include "posix/out_file.h"
+#include "posix/param_file.h"
+#include "posix/sim_platform.h"
+
+static const char help[] =
+    "usage: quadsim run [OPTIONS]\n"
+    "\n"
+    "Simulate one vehicle on a fixed step and write its state as CSV (%.17g values).\n"
+    "\n"
+    "  --model NAME          model: paper (default)\n"
+    "  --preset NAME         parameter preset (default paper-table1)\n"
+    "  --params FILE         parameter file (key = value; see quadsim params)\n"
+    "  --strict              inertia triangle violations are errors\n"
+    "  --frame NAME          rotor numbering: paper (default), betaflight-quadx, px4-quadx\n"
+    "  --dt S                step in seconds (default 0.001)\n"
+    "  --duration S          simulated time, a whole number of steps (default 1)\n"
+    "  --ic NAME=V[,...]     initial state: x vx y vy z vz phi dphi theta dtheta psi dpsi\n"
+    "                        omega1..omega4 (SI units; everything else starts at 0)\n"
+    "  --omega W1,W2,W3,W4   ideal motors held at these rotor speeds (rad/s)\n"
+    "  --esc PROTOCOL        drive the motors through the ESC HAL: pwm oneshot125\n"
+    "                        oneshot42 multishot dshot150 dshot300 dshot600 dshot1200\n"
+    "  --cmd V1,V2,V3,V4     ESC inputs held over the run: pulse widths in us, or DShot\n"
+    "                        values 0..2047\n"
+    "  --esc-arming          ESCs must see a zero command for 0.5 s before they run\n"
+    "                        (default: armed at t = 0)\n"
+    "  --every N             write the t = 0 row, then every N-th step (default 1);\n"
+    "                        the final step is always written\n"
+    "  --out FILE            output file (default standard output); written only on success\n"
+    "\n"
+    "Exactly one of --omega and --esc/--cmd. Exit status: 0 ok, 1 I/O failure, 2 bad input.\n";
+
+#define CMD "run"
+
+typedef struct run_args {
+    const char *model, *preset, *params, *frame, *dt, *duration, *ic, *omega, *esc, *cmd,
+        *every, *out;
+    bool strict, arming;
+} run_args;
+
+static int parse_args(int argc, char **argv, run_args *a, bool *help_out)
+{
+    memset(a, 0, sizeof *a);
+    *help_out = false;
+    struct {
+        const char *name;
+        const char **slot;
+    } opts[] = {
+        { "--model", &a->model }, { "--preset", &a->preset }, { "--params", &a->params },
+        { "--frame", &a->frame }, { "--dt", &a->dt },         { "--duration", &a->duration },
+        { "--ic", &a->ic },       { "--omega", &a->omega },   { "--esc", &a->esc },
+        { "--cmd", &a->cmd },     { "--every", &a->every },   { "--out", &a->out },
+    };
+    int i = 1;
+    while (i < argc) {
+        const char *arg = argv[i];
+        if (cli_is_help(arg)) {
+            *help_out = true;
+            return 0;
+        }
+        if (strcmp(arg, "--strict") == 0 || strcmp(arg, "--esc-arming") == 0) {
+            if (arg[2] == 's')
+                a->strict = true;
+            else
+                a->arming = true;
+            i++;
+            continue;
+        }
+        bool matched = false;
+        for (size_t k = 0; k < sizeof opts / sizeof opts[0]; k++) {
+            const char *value;
+            bool missing;
+            if (cli_opt_value(argc, argv, &i, opts[k].name, &value, &missing)) {
+                if (missing)
+                    return cli_fail(CMD, "%s needs a value", opts[k].name);
+                if (*opts[k].slot != NULL)
+                    return cli_fail(CMD, "%s given twice", opts[k].name);
+                *opts[k].slot = value;
+                matched = true;
+                break;
+            }
+        }
+        if (!matched) {
+            if (arg[0] == '-')
+                return cli_fail(CMD, "unknown option '%s' (see quadsim run --help)", arg);
+            return cli_fail(CMD, "unexpected argument '%s' (see quadsim run --help)", arg);
+        }
+    }
+    return 0;
+}
+
+/* Apply --ic "name=value,..." to the state of model id. */
+static int apply_ic(const char *spec, qs_model_id id, qs_scalar *x, bool set[QS_STATE_MAX])
+{
+    const size_t n = qs_model_state_size(id);
+    const char *p = spec;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        char item[160];
+        if (len >= sizeof item)
+            return cli_fail(CMD, "--ic: item too long");
+        memcpy(item, p, len);
+        item[len] = '\0';
+        char *eq = strchr(item, '=');
+        if (eq == NULL)
+            return cli_fail(CMD, "--ic: '%s' is not NAME=VALUE", item);
+        *eq = '\0';
+        size_t k = 0;
+        while (k < n && strcmp(qs_model_state_name(id, k), item) != 0)
+            k++;
+        if (k == n) {
+            char names[512] = "";
+            for (size_t j = 0; j < n; j++) {
+                strncat(names, j ? " " : "", sizeof names - strlen(names) - 1);
+                strncat(names, qs_model_state_name(id, j), sizeof names - strlen(names) - 1);
+            }
+            return cli_fail(CMD, "--ic: unknown state '%s' (model %s has: %s)", item,
+                            qs_model_names[id], names);
+        }
+        if (set[k])
+            return cli_fail(CMD, "--ic: state '%s' given twice", item);
+        qs_scalar v;
+        if (posix_parse_scalar(eq + 1, &v) != 0)
+            return cli_fail(CMD, "--ic: '%s' is not a finite number (state '%s')", eq + 1, item);
+        if (k >= qs_model_rotor_index(id) && v < 0)
+            return cli_fail(CMD, "--ic: rotor speed %s must be >= 0", item);
+        x[k] = v;
+        set[k] = true;
+        if (comma == NULL)
+            break;
+        p = comma + 1;
+    }
+    return 0;
+}
+
+/* Four values of a list option, with the count checked. */
+static int four_values(const char *opt, const char *s, double v[4])
+{
+    char bad[128];
+    int n = cli_parse_list(s, v, 4, bad, sizeof bad);
+    if (n < 0)
+        return cli_fail(CMD, "%s: '%s' is not a finite number", opt, bad);
+    if (n != 4)
+        return cli_fail(CMD, "%s: expected 4 comma-separated values, got %d", opt, n);
+    return 0;
+}
+
+/* Lines on stderr for anything an ESC had to clamp, reject or ignore: nothing silent. */
+static void report_esc(const hal_loop *loop)
+{
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        const hal_esc_counters *c = &loop->esc[i].count;
+        if (c->clamped)
+            fprintf(stderr, "quadsim run: note: ESC %d clamped %" PRIu32 " inputs to its endpoints\n",
+                    i + 1, c->clamped);
+        if (c->invalid)
+            fprintf(stderr, "quadsim run: note: ESC %d rejected %" PRIu32 " invalid inputs\n", i + 1,
+                    c->invalid);
+        if (c->dshot_commands)
+            fprintf(stderr,
+                    "quadsim run: note: ESC %d got %" PRIu32 " DShot special commands (motor stopped)\n",
+                    i + 1, c->dshot_commands);
+        if (c->disarmed_drops)
+            fprintf(stderr,
+                    "quadsim run: note: ESC %d ignored %" PRIu32 " non-zero commands while not armed\n",
+                    i + 1, c->disarmed_drops);
+        if (c->signal_losses)
+            fprintf(stderr, "quadsim run: note: ESC %d lost its signal %" PRIu32 " times\n", i + 1,
+                    c->signal_losses);
+    }
+}
+
+int cmd_run(int argc, char **argv)
+{
+    run_args a;
+    bool want_help;
+    int rc = parse_args(argc, argv, &a, &want_help);
+    if (rc != 0)
+        return rc;
+    if (want_help) {
+        fputs(help, stdout);
+        return CLI_EXIT_OK;
+    }
+
+    qs_model_id model = QS_MODEL_PAPER;
+    if (a.model != NULL && qs_model_by_name(a.model, &model) != QS_OK)
+        return cli_fail(CMD, "unknown model '%s' (known: paper)", a.model);
+    qs_params p;
+    rc = cli_load_params(CMD, a.preset, a.params, a.strict, &p);
+    if (rc != 0)
+        return rc;
+    qs_frame_id frame_id = QS_FRAME_PAPER;
+    if (a.frame != NULL && qs_frame_by_name(a.frame, &frame_id) != QS_OK)
+        return cli_fail(CMD, "unknown frame '%s' (known: paper, betaflight-quadx, px4-quadx)",
+                        a.frame);
+
+    double dt = 0.001, duration = 1.0;
+    if (a.dt != NULL && cli_parse_double(a.dt, &dt) != 0)
+        return cli_fail(CMD, "--dt: '%s' is not a finite number", a.dt);
+    if (a.duration != NULL && cli_parse_double(a.duration, &duration) != 0)
+        return cli_fail(CMD, "--duration: '%s' is not a finite number", a.duration);
+    if (!(dt > 0))
+        return cli_fail(CMD, "--dt must be > 0 (got %s)", a.dt);
+    if (dt > duration)
+        return cli_fail(CMD, "--dt %.17g is longer than --duration %.17g", dt, duration);
+    /* A whole number of steps, to a relative 1e-9 (decimal inputs are not exact binary). */
+    const double nsteps_real = duration / dt;
+    const double nsteps_round = nearbyint(nsteps_real);
+    if (fabs(nsteps_real - nsteps_round) > 1e-9 * nsteps_round)
+        return cli_fail(CMD, "--duration %.17g is not a whole number of --dt %.17g steps (%.6f)",
+                        duration, dt, nsteps_real);
+    if (nsteps_round > 9.0e15)
+        return cli_fail(CMD, "--duration / --dt is too many steps");
+    const uint64_t nsteps = (uint64_t)nsteps_round;
+    uint64_t every = 1;
+    if (a.every != NULL && cli_parse_u64(a.every, 1, UINT64_MAX, &every) != 0)
+        return cli_fail(CMD, "--every: '%s' is not a whole number >= 1", a.every);
+
+    if ((a.omega != NULL) == (a.esc != NULL || a.cmd != NULL))
+        return cli_fail(CMD, a.omega != NULL ? "--omega excludes --esc and --cmd"
+                                             : "give --omega, or --esc with --cmd");
+    if ((a.esc != NULL) != (a.cmd != NULL))
+        return cli_fail(CMD, a.esc != NULL ? "--esc needs --cmd" : "--cmd needs --esc");
+    if (a.arming && a.esc == NULL)
+        return cli_fail(CMD, "--esc-arming needs --esc");
+
+    qs_frame frame;
+    qs_frame_preset(frame_id, &p, &frame);
+    static qs_vehicle v; /* large; static keeps it off the stack */
+    qs_err err = qs_vehicle_init(&v, model, &p, &frame, (qs_scalar)dt);
+    if (err == QS_ERR_STEP_UNSTABLE)
+        return cli_fail(CMD, "--dt %.17g is too large for the motor lag (tau_up %g s, tau_down %g s): "
+                             "RK4 needs dt < 2.78 tau",
+                        dt, (double)p.motor_tau_up_s, (double)p.motor_tau_down_s);
+    if (err != QS_OK)
+        return cli_fail(CMD, "cannot set up the model: %s", qs_strerror(err));
+
+    bool set[QS_STATE_MAX] = { false };
+    if (a.ic != NULL && (rc = apply_ic(a.ic, model, v.x, set)) != 0)
+        return rc;
+
+    const size_t rotor0 = qs_model_rotor_index(model);
+    qs_scalar omega_cmd[QS_ROTOR_COUNT];
+    static posix_sim sim;
+    static hal_loop loop;
+    hal_esc_protocol proto = HAL_ESC_PWM;
+    hal_input inputs[QS_ROTOR_COUNT];
+    memset(inputs, 0, sizeof inputs);
+    double vals[4];
+    if (a.omega != NULL) {
+        if ((rc = four_values("--omega", a.omega, vals)) != 0)
+            return rc;
+        for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+            if (vals[i] < 0)
+                return cli_fail(CMD, "--omega: rotor speeds must be >= 0 (got %.17g)", vals[i]);
+            if (set[rotor0 + (size_t)i])
+                return cli_fail(CMD, "--ic omega%d conflicts with --omega (ideal motors)", i + 1);
+            omega_cmd[i] = (qs_scalar)vals[i];
+            v.x[rotor0 + (size_t)i] = omega_cmd[i];
+        }
+    } else {
+        if (hal_esc_protocol_by_name(a.esc, &proto) != QS_OK)
+            return cli_fail(CMD, "unknown ESC protocol '%s' (known: pwm oneshot125 oneshot42 "
+                                 "multishot dshot150 dshot300 dshot600 dshot1200)",
+                            a.esc);
+        if ((rc = four_values("--cmd", a.cmd, vals)) != 0)
+            return rc;
+        const bool pulse = hal_esc_protocol_is_pulse(proto);
+        for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+            hal_input *in = &inputs[i];
+            if (pulse) {
+                in->kind = HAL_INPUT_PULSE_US;
+                in->pulse_us = (qs_scalar)vals[i];
+            } else {
+                if (vals[i] < 0 || vals[i] > 2047 || vals[i] != floor(vals[i]))
+                    return cli_fail(CMD, "--cmd: %.17g is not a DShot value (whole number 0..2047)",
+                                    vals[i]);
+                in->kind = HAL_INPUT_DSHOT_VALUE;
+                in->dshot = (uint16_t)vals[i];
+            }
+        }
+    }
+
+    /* Every input is valid: only now touch the output. */
+    char msg[POSIX_MSG_MAX];
+    posix_out out;
+    if (posix_out_open(&out, a.out, msg) != 0)
+        return cli_fail(CMD, "%s", msg);
+    posix_sim_init(&sim, &v, dt, nsteps, every, out.f);
+    if (a.esc != NULL) {
+        memcpy(sim.input, inputs, sizeof inputs);
+        sim.has_input = true;
+        hal_esc_config cfg;
+        hal_esc_config_default(&cfg, proto);
+        cfg.require_arming = a.arming;
+        err = hal_loop_init(&loop, &sim.platform, &v, &p, &cfg);
+        if (err != QS_OK) {
+            posix_out_abort(&out);
+            return cli_fail(CMD, "cannot set up the ESCs: %s", qs_strerror(err));
+        }
+    }
+
+    posix_csv_header(out.f, model);
+    posix_csv_row(out.f, &v, dt);
+    for (uint64_t k = 0; k < nsteps; k++) {
+        if (a.esc != NULL) {
+            (void)hal_loop_tick(&loop);
+        } else {
+            qs_vehicle_step(&v, omega_cmd);
+            (void)posix_sim_publish(&sim, &v);
+        }
+        if (ferror(out.f))
+            break;
+    }
+    if (posix_out_commit(&out, msg) != 0)
+        return cli_fail_runtime(CMD, "%s", msg);
+    if (a.esc != NULL)
+        report_esc(&loop);
+    return CLI_EXIT_OK;
+}
