@@ -5,8 +5,9 @@
  *   Omega_ss = 0                                                     c = 0 (stopped)
  *   Omega_ss = omega_idle + (omega_max - omega_idle) sqrt((1 - e) c + e c^2)   0 < c <= 1
  *
- * e = thrust_expo: e = 1 makes rotor speed linear in c (open-loop BLDC), e = 0 makes the
- * thrust above idle linear in c (ArduPilot MOT_THST_EXPO / PX4 THR_MDL_FAC style).
+ * e = thrust_expo: e = 1 makes rotor speed linear in c (open-loop BLDC); e = 0 makes
+ * (Omega - idle)^2 linear in c, i.e. thrust linear in c when idle = 0 (the blend of
+ * ArduPilot MOT_THST_EXPO / PX4 THR_MDL_FAC).
  */
 #ifndef HAL_MOTOR_H
 #define HAL_MOTOR_H

@@ -1,0 +1,118 @@
+/* Parameters: the paper preset's values, every validation rule, derived figures. */
+#include <math.h>
+
+#include "qs/params.h"
+#include "qs_test.h"
+
+static qs_params base(void)
+{
+    qs_params p;
+    QS_CHECK_INT(qs_params_preset("paper-table1", &p), QS_OK);
+    return p;
+}
+
+/* Set key to v, validate, expect code for that key. */
+static void expect(const char *key, double v, qs_err code, bool strict)
+{
+    qs_params p = base();
+    int k = qs_params_key_index(key);
+    QS_CHECK(k >= 0);
+    *qs_params_field(&p, (size_t)k) = (qs_scalar)v;
+    qs_params_report rep;
+    qs_err got = qs_params_validate(&p, strict, &rep);
+    QS_CHECK_INT(got, code);
+    bool named = false;
+    for (size_t i = 0; i < rep.count; i++)
+        named |= rep.items[i].code == code && !rep.items[i].warning;
+    QS_CHECK(named);
+}
+
+static void test_preset_values(void)
+{
+    qs_params p = base();
+    /* Table 1 in SI units (paper-notes) plus the motor. */
+    QS_CHECK(p.mass_kg == QS_K(1.0137));
+    QS_CHECK(p.arm_m == QS_K(0.209275));
+    QS_CHECK(p.thrust_coeff_n_s2 == QS_K(3.788e-6));
+    QS_CHECK(p.ixx_kg_m2 == QS_K(0.034) && p.iyy_kg_m2 == QS_K(0.035) && p.izz_kg_m2 == QS_K(3.086));
+    QS_CHECK(p.rotor_inertia_kg_m2 == QS_K(1.62e-4));
+    QS_CHECK(p.drag_coeff_n_m_s2 == QS_K(9.09e-8));
+    QS_CHECK(p.gravity_m_s2 == QS_K(9.80665));
+    QS_CHECK(p.omega_max_rad_s == QS_K(1145.0) && p.omega_idle_rad_s == QS_K(100.0));
+    QS_CHECK(p.motor_tau_up_s == QS_K(0.0125) && p.motor_tau_down_s == QS_K(0.025));
+    QS_CHECK(p.thrust_expo == QS_K(1.0));
+    qs_params q = p;
+    QS_CHECK_INT(qs_params_preset("no-such", &q), QS_ERR_UNKNOWN_NAME);
+    QS_CHECK(q.mass_kg == p.mass_kg);
+    QS_CHECK_STREQ(qs_param_preset_names[0], "paper-table1");
+    QS_CHECK(qs_param_preset_names[1] == NULL);
+}
+
+static void test_validation(void)
+{
+    /* The paper preset: Iz = 3.086 > Ix + Iy = 0.069 -> a warning, an error when strict. */
+    qs_params p = base();
+    qs_params_report rep;
+    QS_CHECK_INT(qs_params_validate(&p, false, &rep), QS_OK);
+    QS_CHECK_INT(rep.count, 1);
+    QS_CHECK(rep.items[0].warning);
+    QS_CHECK_INT(rep.items[0].code, QS_ERR_INERTIA_TRIANGLE);
+    QS_CHECK_STREQ(rep.items[0].key, "izz_kg_m2");
+    QS_CHECK_INT(qs_params_validate(&p, true, &rep), QS_ERR_INERTIA_TRIANGLE);
+    QS_CHECK_INT(rep.errors, 1);
+
+    const char *positive[] = { "mass_kg", "ixx_kg_m2", "iyy_kg_m2", "izz_kg_m2", "arm_m",
+                               "thrust_coeff_n_s2" };
+    for (int i = 0; i < 6; i++) {
+        expect(positive[i], 0.0, QS_ERR_NONPOSITIVE, false);
+        expect(positive[i], -1.0, QS_ERR_NONPOSITIVE, false);
+    }
+    const char *nonneg[] = { "drag_coeff_n_m_s2", "rotor_inertia_kg_m2", "motor_tau_up_s",
+                             "motor_tau_down_s", "omega_idle_rad_s", "gravity_m_s2" };
+    for (int i = 0; i < 6; i++)
+        expect(nonneg[i], -1e-9, QS_ERR_NEGATIVE, false);
+    for (size_t k = 0; k < QS_PARAM_KEY_COUNT; k++) {
+        expect(qs_param_keys[k].name, NAN, QS_ERR_NONFINITE, false);
+        expect(qs_param_keys[k].name, INFINITY, QS_ERR_NONFINITE, false);
+    }
+    expect("omega_idle_rad_s", 1145.0, QS_ERR_IDLE_GE_MAX, false);
+    expect("omega_max_rad_s", 50.0, QS_ERR_IDLE_GE_MAX, false);
+    expect("thrust_expo", 1.5, QS_ERR_EXPO_RANGE, false);
+    expect("thrust_expo", -0.1, QS_ERR_EXPO_RANGE, false);
+    expect("ixx_kg_m2", 10.0, QS_ERR_INERTIA_TRIANGLE, true);
+
+    /* Zero where allowed: d, Jr, tau, idle, expo. */
+    p = base();
+    p.drag_coeff_n_m_s2 = p.rotor_inertia_kg_m2 = p.motor_tau_up_s = p.omega_idle_rad_s = 0;
+    p.thrust_expo = 0;
+    QS_CHECK_INT(qs_params_validate(&p, false, NULL), QS_OK);
+
+    /* Every problem is listed, not just the first. */
+    p = base();
+    p.mass_kg = -1;
+    p.arm_m = 0;
+    p.thrust_expo = 2;
+    QS_CHECK_INT(qs_params_validate(&p, false, &rep), QS_ERR_NONPOSITIVE);
+    QS_CHECK_INT(rep.errors, 3);
+    QS_CHECK_INT(qs_params_validate(NULL, false, &rep), QS_ERR_ARG);
+}
+
+static void test_keys_and_derived(void)
+{
+    QS_CHECK_INT(qs_params_key_index("mass_kg"), 0);
+    QS_CHECK_INT(qs_params_key_index("thrust_expo"), QS_PARAM_KEY_COUNT - 1);
+    QS_CHECK_INT(qs_params_key_index("mass"), -1);
+    qs_params p = base();
+    /* Hover: 4 b W^2 = M g  ->  sqrt(1.0137 * 9.80665 / (4 * 3.788e-6)) = 809.99 rad/s. */
+    QS_CHECK_NEAR(qs_params_hover_omega_rad_s(&p), 809.9908, 1e-3);
+    /* 4 * 3.788e-6 * 1145^2 / (1.0137 * 9.80665) = 1.9984 */
+    QS_CHECK_NEAR(qs_params_thrust_to_weight(&p), 19.86465 / 9.94100, 1e-4);
+}
+
+int main(void)
+{
+    test_preset_values();
+    test_validation();
+    test_keys_and_derived();
+    return qs_test_finish("test_params");
+}
