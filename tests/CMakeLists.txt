@@ -4,8 +4,33 @@ function(qs_add_test name src)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARGN} qs_flags m)
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  add_test(NAME ${name} COMMAND ${name} ${QS_TEST_ARGS})
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endfunction()
 
+# core/
 qs_add_test(test_trig core/test_trig.c qs_core)
+qs_add_test(test_params core/test_params.c qs_core)
+qs_add_test(test_mixer core/test_mixer.c qs_core)
+qs_add_test(test_rk4 core/test_rk4.c qs_core)
+qs_add_test(test_model_paper core/test_model_paper.c qs_core)
+# hal/
+qs_add_test(test_esc hal/test_esc.c qs_hal)
+qs_add_test(test_motor hal/test_motor.c qs_hal)
+# platform/posix/
+qs_add_test(test_param_file platform/posix/test_param_file.c qs_posix)
+# tools/: the quadsim command, run as a user runs it
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
+set(QS_TEST_ARGS $<TARGET_FILE:quadsim>)
+qs_add_test(test_cli tools/test_cli.c qs_posix)
+qs_add_test(test_run_accuracy tools/test_run_accuracy.c qs_posix)
+set_tests_properties(test_cli test_run_accuracy PROPERTIES
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
+unset(QS_TEST_ARGS)
+# Library hygiene: no allocator, stdio or clock symbols in what goes on a target.
+add_test(NAME test_symbols
+  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBS=$<TARGET_FILE:qs_core>;$<TARGET_FILE:qs_hal>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake)
+# The README's library example must build and run.
+add_test(NAME example_fixed_step_loop COMMAND example_fixed_step_loop)

@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.20)
 # ctest -P script: fail if a core/hal library needs an allocator, stdio, clock or
 # randomness symbol (nm -u lists what a library needs from outside).
 set(forbidden malloc calloc realloc free printf fprintf sprintf snprintf vsnprintf puts

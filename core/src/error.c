@@ -8,7 +8,7 @@ const char *qs_strerror(int code)
     case QS_ERR_NONFINITE: return "must be a finite number";
     case QS_ERR_NONPOSITIVE: return "must be > 0";
     case QS_ERR_NEGATIVE: return "must be >= 0";
-    case QS_ERR_IDLE_GE_MAX: return "omega_idle_rad_s must be below omega_max_rad_s";
+    case QS_ERR_IDLE_GE_MAX: return "must be below omega_max_rad_s";
     case QS_ERR_EXPO_RANGE: return "must lie in [0, 1]";
     case QS_ERR_INERTIA_TRIANGLE:
         return "violates the inertia triangle inequality (each principal moment <= sum of the other two)";

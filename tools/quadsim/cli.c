@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -63,7 +64,7 @@ bool cli_opt_value(int argc, char **argv, int *i, const char *opt, const char **
 
 int cli_parse_double(const char *s, double *out)
 {
-    if (s == NULL || *s == '\0')
+    if (s == NULL || *s == '\0' || isspace((unsigned char)*s))
         return -1;
     char *end = NULL;
     errno = 0;
@@ -148,4 +149,22 @@ int cli_load_params(const char *cmd, const char *preset, const char *file, bool 
 bool cli_is_help(const char *arg)
 {
     return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0;
+}
+
+int cli_whole_steps(const char *cmd, double duration_s, double dt_s, uint64_t *steps)
+{
+    if (!(dt_s > 0))
+        return cli_fail(cmd, "--dt must be > 0 (got %.17g)", dt_s);
+    if (dt_s > duration_s)
+        return cli_fail(cmd, "--dt %.17g is longer than --duration %.17g", dt_s, duration_s);
+    /* A whole number of steps, to a relative 1e-9 (decimal inputs are not exact binary). */
+    const double n_real = duration_s / dt_s;
+    const double n = nearbyint(n_real);
+    if (fabs(n_real - n) > 1e-9 * n)
+        return cli_fail(cmd, "--duration %.17g is not a whole number of --dt %.17g steps (%.6f)",
+                        duration_s, dt_s, n_real);
+    if (n > 9.0e15)
+        return cli_fail(cmd, "--duration / --dt is too many steps (%.3g)", n);
+    *steps = (uint64_t)n;
+    return 0;
 }

@@ -38,6 +38,9 @@ int cli_parse_u64(const char *s, uint64_t lo, uint64_t hi, uint64_t *out);
 /* Exactly n comma-separated finite numbers. Returns the count found (may differ from n), -1 if malformed (*bad names the bad item). */
 int cli_parse_list(const char *s, double *out, int n, char *bad, size_t bad_size);
 
+/* Steps of dt_s in duration_s: dt > 0, dt <= duration, a whole number (relative 1e-9). */
+int cli_whole_steps(const char *cmd, double duration_s, double dt_s, uint64_t *steps);
+
 /* Parameter set from --preset NAME or --params FILE (at most one; default paper-table1). */
 int cli_load_params(const char *cmd, const char *preset, const char *file, bool strict,
                     qs_params *out);

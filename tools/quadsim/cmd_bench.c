@@ -68,11 +68,16 @@ int cmd_bench(int argc, char **argv)
             return CLI_EXIT_OK;
         }
         if (cli_opt_value(argc, argv, &i, "--steps", &value, &missing)) {
-            if (missing || cli_parse_u64(value, 1, UINT64_C(1) << 40, &steps) != 0)
-                return cli_fail(CMD, "--steps needs a whole number >= 1");
+            if (missing)
+                return cli_fail(CMD, "--steps needs a value");
+            if (cli_parse_u64(value, 1, UINT64_C(1) << 40, &steps) != 0)
+                return cli_fail(CMD, "--steps: '%s' is not a whole number >= 1", value);
         } else if (cli_opt_value(argc, argv, &i, "--repeats", &value, &missing)) {
-            if (missing || cli_parse_u64(value, 1, MAX_REPEATS, &repeats) != 0)
-                return cli_fail(CMD, "--repeats needs a whole number 1..%d", MAX_REPEATS);
+            if (missing)
+                return cli_fail(CMD, "--repeats needs a value");
+            if (cli_parse_u64(value, 1, MAX_REPEATS, &repeats) != 0)
+                return cli_fail(CMD, "--repeats: '%s' is not a whole number 1..%d", value,
+                                MAX_REPEATS);
         } else {
             return cli_fail(CMD, "unknown option '%s' (see quadsim bench --help)", argv[i]);
         }

@@ -74,21 +74,23 @@ int cmd_fig2(int argc, char **argv)
             return CLI_EXIT_OK;
         }
         if (cli_opt_value(argc, argv, &i, "--duration", &value, &missing)) {
-            if (missing || cli_parse_double(value, &duration) != 0 || !(duration > 0))
-                return cli_fail(CMD, "--duration needs a number > 0");
+            if (missing)
+                return cli_fail(CMD, "--duration needs a value");
+            if (cli_parse_double(value, &duration) != 0 || !(duration > 0))
+                return cli_fail(CMD, "--duration: '%s' is not a finite number > 0", value);
         } else if (cli_opt_value(argc, argv, &i, "--dt", &value, &missing)) {
-            if (missing || cli_parse_double(value, &dt) != 0 || !(dt > 0))
-                return cli_fail(CMD, "--dt needs a number > 0");
+            if (missing)
+                return cli_fail(CMD, "--dt needs a value");
+            if (cli_parse_double(value, &dt) != 0 || !(dt > 0))
+                return cli_fail(CMD, "--dt: '%s' is not a finite number > 0", value);
         } else {
             return cli_fail(CMD, "unknown option '%s' (see quadsim fig2 --help)", argv[i]);
         }
     }
-    if (dt > duration)
-        return cli_fail(CMD, "--dt %.17g is longer than --duration %.17g", dt, duration);
-    const double n_real = duration / dt;
-    if (fabs(n_real - nearbyint(n_real)) > 1e-9 * nearbyint(n_real))
-        return cli_fail(CMD, "--duration is not a whole number of --dt steps");
-    const uint64_t n = (uint64_t)nearbyint(n_real);
+    uint64_t n;
+    int rc = cli_whole_steps(CMD, duration, dt, &n);
+    if (rc != 0)
+        return rc;
 
     qs_params p;
     qs_params_preset("paper-table1", &p);

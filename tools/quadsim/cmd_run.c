@@ -208,19 +208,9 @@ int cmd_run(int argc, char **argv)
         return cli_fail(CMD, "--dt: '%s' is not a finite number", a.dt);
     if (a.duration != NULL && cli_parse_double(a.duration, &duration) != 0)
         return cli_fail(CMD, "--duration: '%s' is not a finite number", a.duration);
-    if (!(dt > 0))
-        return cli_fail(CMD, "--dt must be > 0 (got %s)", a.dt);
-    if (dt > duration)
-        return cli_fail(CMD, "--dt %.17g is longer than --duration %.17g", dt, duration);
-    /* A whole number of steps, to a relative 1e-9 (decimal inputs are not exact binary). */
-    const double nsteps_real = duration / dt;
-    const double nsteps_round = nearbyint(nsteps_real);
-    if (fabs(nsteps_real - nsteps_round) > 1e-9 * nsteps_round)
-        return cli_fail(CMD, "--duration %.17g is not a whole number of --dt %.17g steps (%.6f)",
-                        duration, dt, nsteps_real);
-    if (nsteps_round > 9.0e15)
-        return cli_fail(CMD, "--duration / --dt is too many steps");
-    const uint64_t nsteps = (uint64_t)nsteps_round;
+    uint64_t nsteps;
+    if ((rc = cli_whole_steps(CMD, duration, dt, &nsteps)) != 0)
+        return rc;
     uint64_t every = 1;
     if (a.every != NULL && cli_parse_u64(a.every, 1, UINT64_MAX, &every) != 0)
         return cli_fail(CMD, "--every: '%s' is not a whole number >= 1", a.every);

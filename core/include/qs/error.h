@@ -11,7 +11,7 @@ typedef enum qs_err {
     QS_ERR_NONFINITE = -2,        /* NaN or infinity where a finite number is needed */
     QS_ERR_NONPOSITIVE = -3,      /* must be > 0 */
     QS_ERR_NEGATIVE = -4,         /* must be >= 0 */
-    QS_ERR_IDLE_GE_MAX = -5,      /* omega_idle_rad_s must be below omega_max_rad_s */
+    QS_ERR_IDLE_GE_MAX = -5,      /* omega_idle_rad_s must be below omega_max_rad_s (key: idle) */
     QS_ERR_EXPO_RANGE = -6,       /* thrust_expo must lie in [0, 1] */
     QS_ERR_INERTIA_TRIANGLE = -7, /* a principal moment exceeds the sum of the other two */
     QS_ERR_UNKNOWN_NAME = -8,     /* no preset, frame, model or state of that name */

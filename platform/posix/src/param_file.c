@@ -18,7 +18,8 @@ static int fail(char msg[POSIX_MSG_MAX], const char *fmt, ...)
 
 int posix_parse_scalar(const char *s, qs_scalar *out)
 {
-    if (s == NULL || *s == '\0')
+    /* strtod would skip leading blanks; a value is the whole string or nothing. */
+    if (s == NULL || *s == '\0' || *s == ' ' || *s == '\t')
         return -1;
     char *end = NULL;
     errno = 0;
@@ -127,12 +128,30 @@ int posix_param_parse(const char *text, size_t len, const char *name, bool stric
             const qs_param_problem *it = &rep.items[i];
             if (it->warning)
                 continue;
-            int k = qs_params_key_index(it->key);
-            if (k >= 0 && set_on_line[k] != 0)
-                return fail(msg, "%s:%u: %s %s", name, set_on_line[k], it->key,
-                            qs_strerror(it->code));
-            return fail(msg, "%s: %s %s (value not set in the file: from the base preset)", name,
-                        it->key, qs_strerror(it->code));
+            /* A cross-field problem is blamed on the line of the last key involved that the
+               file set: that is the line the user changes. */
+            static const char *const idle_keys[] = { "omega_idle_rad_s", "omega_max_rad_s", NULL };
+            static const char *const inertia_keys[] = { "ixx_kg_m2", "iyy_kg_m2", "izz_kg_m2", NULL };
+            const char *const single[] = { it->key, NULL };
+            const char *const *involved = it->code == QS_ERR_IDLE_GE_MAX        ? idle_keys
+                                          : it->code == QS_ERR_INERTIA_TRIANGLE ? inertia_keys
+                                                                                : single;
+            unsigned line = 0;
+            const char *line_key = NULL;
+            for (size_t j = 0; involved[j] != NULL; j++) {
+                int k = qs_params_key_index(involved[j]);
+                if (k >= 0 && set_on_line[k] > line) {
+                    line = set_on_line[k];
+                    line_key = involved[j];
+                }
+            }
+            if (line == 0)
+                return fail(msg, "%s: %s %s (from the base values: the file does not set it)",
+                            name, it->key, qs_strerror(it->code));
+            if (strcmp(line_key, it->key) != 0)
+                return fail(msg, "%s:%u: %s %s (with %s as set here)", name, line, it->key,
+                            qs_strerror(it->code), line_key);
+            return fail(msg, "%s:%u: %s %s", name, line, it->key, qs_strerror(it->code));
         }
     }
     *out = p;
