@@ -21,29 +21,26 @@ qs_err qs_paper_init(qs_paper_model *m, const qs_params *p, const qs_frame *f)
     return QS_OK;
 }
 
-/* Inline body shared by qs_paper_deriv and the specialised step below. */
-static inline void paper_deriv(const qs_paper_model *m, const qs_scalar *x,
-                               const qs_rotor_input *in, qs_scalar *dxdt)
-{
-    const qs_scalar *omega = &x[QS_PAPER_OMEGA1];
-    qs_scalar u[4], w;
-    qs_mixer_apply(&m->mixer, omega, u, &w);
-
+/* sin and cos of the two tilt angles at one RK4 stage. */
+typedef struct paper_trig {
     qs_scalar s_phi, c_phi, s_theta, c_theta;
-    qs_sincos(x[QS_PAPER_PHI], &s_phi, &c_phi);
-    qs_sincos(x[QS_PAPER_THETA], &s_theta, &c_theta);
+} paper_trig;
 
+/* The 12 body derivatives of eq. (6), (10), (11) with U, w and the angles' sin/cos given. */
+static inline void paper_body(const qs_paper_model *m, const qs_scalar *x, const qs_scalar u[4],
+                              qs_scalar w, const paper_trig *t, qs_scalar *dxdt)
+{
     const qs_scalar dphi = x[QS_PAPER_DPHI], dtheta = x[QS_PAPER_DTHETA], dpsi = x[QS_PAPER_DPSI];
     /* Thrust acceleration along the paper's tilt vector, eq. (6) with -g. */
     const qs_scalar a_thrust = u[0] * m->inv_mass_1_kg;
-    const qs_scalar a_tilt = a_thrust * s_theta;
+    const qs_scalar a_tilt = a_thrust * t->s_theta;
 
     dxdt[QS_PAPER_X] = x[QS_PAPER_VX];
-    dxdt[QS_PAPER_VX] = a_tilt * s_phi;
+    dxdt[QS_PAPER_VX] = a_tilt * t->s_phi;
     dxdt[QS_PAPER_Y] = x[QS_PAPER_VY];
-    dxdt[QS_PAPER_VY] = a_tilt * c_phi;
+    dxdt[QS_PAPER_VY] = a_tilt * t->c_phi;
     dxdt[QS_PAPER_Z] = x[QS_PAPER_VZ];
-    dxdt[QS_PAPER_VZ] = a_thrust * c_theta - m->gravity_m_s2;
+    dxdt[QS_PAPER_VZ] = a_thrust * t->c_theta - m->gravity_m_s2;
     /* Eq. (10)/(11): torques over inertia, Euler coupling, rotor gyroscopic terms. */
     dxdt[QS_PAPER_PHI] = dphi;
     dxdt[QS_PAPER_DPHI] = u[1] * m->inv_ix + m->kx * dtheta * dpsi - m->jx * dtheta * w;
@@ -51,26 +48,128 @@ static inline void paper_deriv(const qs_paper_model *m, const qs_scalar *x,
     dxdt[QS_PAPER_DTHETA] = u[2] * m->inv_iy + m->ky * dphi * dpsi + m->jy * dphi * w;
     dxdt[QS_PAPER_PSI] = dpsi;
     dxdt[QS_PAPER_DPSI] = u[3] * m->inv_iz + m->kz * dphi * dtheta;
+}
+
+/* Motor lag derivatives (qs/rotor_lag.h). */
+static inline void paper_rotors(const qs_scalar *x, const qs_rotor_input *in, qs_scalar *dxdt)
+{
     for (int i = 0; i < QS_ROTOR_COUNT; i++)
-        dxdt[QS_PAPER_OMEGA1 + i] = (in->omega_cmd_rad_s[i] - omega[i]) * in->rate_1_s[i];
+        dxdt[QS_PAPER_OMEGA1 + i] =
+            (in->omega_cmd_rad_s[i] - x[QS_PAPER_OMEGA1 + i]) * in->rate_1_s[i];
 }
 
 void qs_paper_deriv(const qs_paper_model *m, const qs_scalar x[QS_PAPER_NX],
                     const qs_rotor_input *in, qs_scalar dxdt[QS_PAPER_NX])
 {
-    paper_deriv(m, x, in, dxdt);
+    qs_scalar u[4], w;
+    qs_mixer_apply(&m->mixer, &x[QS_PAPER_OMEGA1], u, &w);
+    paper_trig t;
+    qs_sincos(x[QS_PAPER_PHI], &t.s_phi, &t.c_phi);
+    qs_sincos(x[QS_PAPER_THETA], &t.s_theta, &t.c_theta);
+    paper_body(m, x, u, w, &t, dxdt);
+    paper_rotors(x, in, dxdt);
 }
 
-static void paper_deriv_fn(const void *model, const qs_scalar *x, const void *input,
-                           qs_scalar *dxdt)
+/*
+ * sin and cos of a + delta from s0 = sin a, c0 = cos a (the angle addition theorem), for a
+ * stage angle a little away from the step's start. For |delta| <= 1/32 the series of sin
+ * delta to delta^7 and of cos delta to delta^8 are exact to < 2^-60 relative, so the result
+ * is as accurate as qs_sincos (<= 2 ulp) at about half the work; larger steps take the full
+ * qs_sincos. Evaluating at the exact sum a + delta, unrounded, is (if anything) closer to
+ * the RK4 stage value than rounding it first.
+ */
+static inline void shifted_sincos(qs_scalar a, qs_scalar s0, qs_scalar c0, qs_scalar delta,
+                                  qs_scalar *s, qs_scalar *c)
 {
-    paper_deriv((const qs_paper_model *)model, x, (const qs_rotor_input *)input, dxdt);
+    if (!(qs_abs(delta) <= QS_K(0.03125))) {
+        qs_sincos(a + delta, s, c);
+        return;
+    }
+    const qs_scalar z = delta * delta;
+    /* sin d = d (1 - z/6 + z^2/120 - z^3/5040), cos d = 1 - z/2 + z^2/24 - z^3/720 + z^4/40320 */
+    const qs_scalar sd =
+        delta + delta * z *
+                    (QS_K(-1.0 / 6.0) + z * (QS_K(1.0 / 120.0) + z * QS_K(-1.0 / 5040.0)));
+    const qs_scalar cd_minus_1 =
+        z * (QS_K(-0.5) + z * (QS_K(1.0 / 24.0) +
+                               z * (QS_K(-1.0 / 720.0) + z * QS_K(1.0 / 40320.0))));
+    /* sin(a+d) = s0 + (s0 (cos d - 1) + c0 sin d); cos(a+d) = c0 + (c0 (cos d - 1) - s0 sin d) */
+    *s = s0 + (s0 * cd_minus_1 + c0 * sd);
+    *c = c0 + (c0 * cd_minus_1 - s0 * sd);
 }
 
+/* Stage trig from the step's start values and the stage's angle offsets. */
+static inline void stage_trig(const qs_scalar *x0, const paper_trig *t0, qs_scalar d_phi,
+                              qs_scalar d_theta, paper_trig *t)
+{
+    shifted_sincos(x0[QS_PAPER_PHI], t0->s_phi, t0->c_phi, d_phi, &t->s_phi, &t->c_phi);
+    shifted_sincos(x0[QS_PAPER_THETA], t0->s_theta, t0->c_theta, d_theta, &t->s_theta,
+                   &t->c_theta);
+}
+
+/*
+ * The RK4 step of qs/rk4.h written out for this model, with two savings that do not change
+ * the method: the tilt angles' sin/cos are evaluated in full once per step and shifted to
+ * each stage's angle (shifted_sincos); and when no rotor speed can change during the step
+ * (ideal motors, or rotors at their command) U1..U4 and w are computed once, the rotor
+ * states skipped: their stage values would be bit-for-bit the start values anyway.
+ * Stage buffers are ws->k1 (running sum of k), ws->k2 (current k) and ws->xt.
+ */
 void qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
                    qs_scalar x[QS_PAPER_NX], const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT])
 {
     qs_rotor_input in;
     qs_rotor_lag_prepare(lag, &x[QS_PAPER_OMEGA1], omega_cmd_rad_s, &in);
-    qs_rk4_step_inline(ws, paper_deriv_fn, m, &in, x, QS_PAPER_NX);
+    bool steady = true;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        steady = steady && (in.rate_1_s[i] == 0 || x[QS_PAPER_OMEGA1 + i] == in.omega_cmd_rad_s[i]);
+    const int n = steady ? QS_PAPER_OMEGA1 : QS_PAPER_NX;
+
+    const qs_scalar h = ws->h_s, h2 = ws->half_h_s, h6 = ws->sixth_h_s;
+    qs_scalar *const acc = ws->k1, *const k = ws->k2, *const xt = ws->xt;
+    qs_scalar u[4], w;
+    paper_trig t0, t;
+    qs_sincos(x[QS_PAPER_PHI], &t0.s_phi, &t0.c_phi);
+    qs_sincos(x[QS_PAPER_THETA], &t0.s_theta, &t0.c_theta);
+
+    /* k1 at x */
+    qs_mixer_apply(&m->mixer, &x[QS_PAPER_OMEGA1], u, &w);
+    paper_body(m, x, u, w, &t0, k);
+    if (!steady)
+        paper_rotors(x, &in, k);
+    for (int i = 0; i < n; i++) {
+        acc[i] = k[i];
+        xt[i] = x[i] + h2 * k[i];
+    }
+    /* k2 at x + h/2 k1 */
+    stage_trig(x, &t0, h2 * k[QS_PAPER_PHI], h2 * k[QS_PAPER_THETA], &t);
+    if (!steady) {
+        qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, &w);
+        paper_rotors(xt, &in, k);
+    }
+    paper_body(m, xt, u, w, &t, k);
+    for (int i = 0; i < n; i++) {
+        acc[i] += QS_K(2.0) * k[i];
+        xt[i] = x[i] + h2 * k[i];
+    }
+    /* k3 at x + h/2 k2 */
+    stage_trig(x, &t0, h2 * k[QS_PAPER_PHI], h2 * k[QS_PAPER_THETA], &t);
+    if (!steady) {
+        qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, &w);
+        paper_rotors(xt, &in, k);
+    }
+    paper_body(m, xt, u, w, &t, k);
+    for (int i = 0; i < n; i++) {
+        acc[i] += QS_K(2.0) * k[i];
+        xt[i] = x[i] + h * k[i];
+    }
+    /* k4 at x + h k3 */
+    stage_trig(x, &t0, h * k[QS_PAPER_PHI], h * k[QS_PAPER_THETA], &t);
+    if (!steady) {
+        qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, &w);
+        paper_rotors(xt, &in, k);
+    }
+    paper_body(m, xt, u, w, &t, k);
+    for (int i = 0; i < n; i++)
+        x[i] += h6 * (acc[i] + k[i]);
 }

@@ -200,6 +200,44 @@ static void test_motor_lag(void)
     QS_CHECK_INT(qs_vehicle_init(&v, QS_MODEL_PAPER, &P, &F, QS_K(0.04)), QS_ERR_STEP_UNSTABLE);
 }
 
+static void generic_deriv(const void *model, const qs_scalar *x, const void *input, qs_scalar *dxdt)
+{
+    qs_paper_deriv(model, x, input, dxdt);
+}
+
+/* The model's own step (trig shifted per stage, steady-rotor shortcut) against the textbook
+   RK4 of qs/rk4.h on qs_paper_deriv: the same method, so they agree to rounding. */
+static void step_vs_generic(bool lag, double rate, const char *what)
+{
+    setup(0.001);
+    static qs_vehicle a;
+    a = V;
+    a.x[QS_PAPER_PHI] = QS_K(0.4);
+    a.x[QS_PAPER_DPHI] = (qs_scalar)rate;
+    a.x[QS_PAPER_THETA] = QS_K(-0.3);
+    a.x[QS_PAPER_DTHETA] = (qs_scalar)(-0.7 * rate);
+    a.x[QS_PAPER_DPSI] = QS_K(0.05);
+    const qs_scalar cmd[4] = { 830, 790, 815, 800 };
+    for (int i = 0; i < 4; i++)
+        a.x[QS_PAPER_OMEGA1 + i] = lag ? QS_K(600.0) : cmd[i];
+    qs_scalar g[QS_PAPER_NX];
+    for (int i = 0; i < QS_PAPER_NX; i++)
+        g[i] = a.x[i];
+    qs_rk4 ws;
+    qs_rk4_init(&ws, QS_K(0.001));
+    double worst = 0;
+    for (int s = 0; s < 500; s++) {
+        qs_rotor_input in;
+        qs_rotor_lag_prepare(&a.lag, &g[QS_PAPER_OMEGA1], cmd, &in);
+        qs_rk4_step(&ws, generic_deriv, &a.m.paper, &in, g, QS_PAPER_NX);
+        qs_vehicle_step(&a, cmd);
+        for (int i = 0; i < QS_PAPER_NX; i++)
+            worst = fmax(worst, fabs((double)(a.x[i] - g[i])) / (1.0 + fabs((double)g[i])));
+    }
+    printf("step vs textbook RK4 (%s): max relative difference %.2e over 500 steps\n", what, worst);
+    QS_CHECK(worst < TOL(1e-13, 1e-5));
+}
+
 int main(void)
 {
     test_hover();
@@ -207,5 +245,8 @@ int main(void)
     test_gyroscopic_sign();
     test_figure2();
     test_motor_lag();
+    step_vs_generic(false, 0.5, "ideal motors");
+    step_vs_generic(true, 0.5, "motor lag");
+    step_vs_generic(true, 80.0, "80 rad/s: full sin/cos per stage");
     return qs_test_finish("test_model_paper");
 }

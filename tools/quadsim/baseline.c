@@ -40,27 +40,31 @@ static void plain_f(const plain_params *p, const double x[16], const double cmd[
 }
 
 void baseline_paper_run(const qs_params *qp, const double omega_rad_s[4], double dt_s,
-                        uint64_t steps, double x[16])
+                        uint64_t steps, uint64_t toggle_every, double x[16])
 {
     const plain_params p = {
         qp->mass_kg,           qp->ixx_kg_m2,        qp->iyy_kg_m2,          qp->izz_kg_m2,
         qp->arm_m,             qp->thrust_coeff_n_s2, qp->drag_coeff_n_m_s2, qp->rotor_inertia_kg_m2,
         qp->gravity_m_s2,      qp->motor_tau_up_s,   qp->motor_tau_down_s,
     };
-    double k1[16], k2[16], k3[16], k4[16], xt[16], tau[4];
+    double k1[16], k2[16], k3[16], k4[16], xt[16], tau[4], cmd[4];
     for (uint64_t s = 0; s < steps; s++) {
-        for (int i = 0; i < 4; i++)
-            tau[i] = omega_rad_s[i] > x[12 + i] ? p.tau_up : p.tau_down;
-        plain_f(&p, x, omega_rad_s, tau, k1);
+        /* The same command schedule as the model's run in cmd_bench.c. */
+        const bool low = toggle_every > 0 && (s / toggle_every) % 2 == 1;
+        for (int i = 0; i < 4; i++) {
+            cmd[i] = low ? omega_rad_s[i] - 30.0 : omega_rad_s[i];
+            tau[i] = cmd[i] > x[12 + i] ? p.tau_up : p.tau_down;
+        }
+        plain_f(&p, x, cmd, tau, k1);
         for (int i = 0; i < 16; i++)
             xt[i] = x[i] + dt_s / 2 * k1[i];
-        plain_f(&p, xt, omega_rad_s, tau, k2);
+        plain_f(&p, xt, cmd, tau, k2);
         for (int i = 0; i < 16; i++)
             xt[i] = x[i] + dt_s / 2 * k2[i];
-        plain_f(&p, xt, omega_rad_s, tau, k3);
+        plain_f(&p, xt, cmd, tau, k3);
         for (int i = 0; i < 16; i++)
             xt[i] = x[i] + dt_s * k3[i];
-        plain_f(&p, xt, omega_rad_s, tau, k4);
+        plain_f(&p, xt, cmd, tau, k4);
         for (int i = 0; i < 16; i++)
             x[i] += dt_s / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
     }

@@ -54,8 +54,12 @@ int cmd_params(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_fig2(int argc, char **argv);
 
-/* The plain-C reference integration for the benchmark (tools/quadsim/baseline.c). */
+/*
+ * The plain-C reference integration for the benchmark (tools/quadsim/baseline.c): steps
+ * of the paper model with motor lag; with toggle_every > 0 the command drops by 30 rad/s
+ * every other toggle_every steps (keeps the lag busy), 0 holds omega_rad_s.
+ */
 void baseline_paper_run(const qs_params *p, const double omega_rad_s[4], double dt_s,
-                        uint64_t steps, double x[16]);
+                        uint64_t steps, uint64_t toggle_every, double x[16]);
 
 #endif
