@@ -5,6 +5,8 @@ function(qs_add_test name src)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARGN} qs_flags m)
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  # Test messages go into fixed buffers; cutting a long one short is fine.
+  target_compile_options(${name} PRIVATE -Wno-format-truncation)
   add_test(NAME ${name} COMMAND ${name} ${QS_TEST_ARGS})
   set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endfunction()

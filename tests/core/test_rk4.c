@@ -119,6 +119,12 @@ static double max_diff(const double *a, const double *b)
 
 static void test_order_paper(bool lag)
 {
+#if QS_SCALAR_FLOAT
+    /* In float, round-off swamps the h^4 truncation error at these steps. */
+    printf("RK4 order on the paper model: float build, checked in the double build\n");
+    (void)lag;
+    return;
+#endif
     double ref[QS_PAPER_NX], e1[QS_PAPER_NX], e2[QS_PAPER_NX];
     const double t_end = 2.0;
     /* The lag (tau_up 12.5 ms) needs h well below tau to be in the asymptotic regime. */
@@ -139,10 +145,7 @@ int main(void)
     test_oscillator();
     test_cubic_exact();
     test_init_errors();
-#if !QS_SCALAR_FLOAT
-    /* In float, round-off swamps the h^4 truncation error at these steps. */
     test_order_paper(false);
     test_order_paper(true);
-#endif
     return qs_test_finish("test_rk4");
 }
