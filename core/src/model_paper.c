@@ -108,6 +108,25 @@ static inline void stage_trig(const qs_scalar *x0, const paper_trig *t0, qs_scal
 }
 
 /*
+ * k = f(xt) at a later stage: xt's tilt angles are x's plus c times the previous stage's
+ * rates (k on entry), so their sin/cos are shifted from t0. U and w are recomputed only when
+ * the rotors move.
+ */
+static inline void paper_stage(const qs_paper_model *m, const qs_scalar *x, const qs_scalar *xt,
+                               const paper_trig *t0, qs_scalar c, bool steady,
+                               const qs_rotor_input *in, qs_scalar u[4], qs_scalar *w,
+                               qs_scalar *k)
+{
+    paper_trig t;
+    stage_trig(x, t0, c * k[QS_PAPER_PHI], c * k[QS_PAPER_THETA], &t);
+    if (!steady) {
+        qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, w);
+        paper_rotors(xt, in, k);
+    }
+    paper_body(m, xt, u, *w, &t, k);
+}
+
+/*
  * The RK4 step of qs/rk4.h written out for this model, with two savings that do not change
  * the method: the tilt angles' sin/cos are evaluated in full once per step and shifted to
  * each stage's angle (shifted_sincos); and when no rotor speed can change during the step
@@ -128,7 +147,7 @@ void qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
     const qs_scalar h = ws->h_s, h2 = ws->half_h_s, h6 = ws->sixth_h_s;
     qs_scalar *const acc = ws->k1, *const k = ws->k2, *const xt = ws->xt;
     qs_scalar u[4], w;
-    paper_trig t0, t;
+    paper_trig t0;
     qs_sincos(x[QS_PAPER_PHI], &t0.s_phi, &t0.c_phi);
     qs_sincos(x[QS_PAPER_THETA], &t0.s_theta, &t0.c_theta);
 
@@ -142,34 +161,19 @@ void qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
         xt[i] = x[i] + h2 * k[i];
     }
     /* k2 at x + h/2 k1 */
-    stage_trig(x, &t0, h2 * k[QS_PAPER_PHI], h2 * k[QS_PAPER_THETA], &t);
-    if (!steady) {
-        qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, &w);
-        paper_rotors(xt, &in, k);
-    }
-    paper_body(m, xt, u, w, &t, k);
+    paper_stage(m, x, xt, &t0, h2, steady, &in, u, &w, k);
     for (int i = 0; i < n; i++) {
         acc[i] += QS_K(2.0) * k[i];
         xt[i] = x[i] + h2 * k[i];
     }
     /* k3 at x + h/2 k2 */
-    stage_trig(x, &t0, h2 * k[QS_PAPER_PHI], h2 * k[QS_PAPER_THETA], &t);
-    if (!steady) {
-        qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, &w);
-        paper_rotors(xt, &in, k);
-    }
-    paper_body(m, xt, u, w, &t, k);
+    paper_stage(m, x, xt, &t0, h2, steady, &in, u, &w, k);
     for (int i = 0; i < n; i++) {
         acc[i] += QS_K(2.0) * k[i];
         xt[i] = x[i] + h * k[i];
     }
     /* k4 at x + h k3 */
-    stage_trig(x, &t0, h * k[QS_PAPER_PHI], h * k[QS_PAPER_THETA], &t);
-    if (!steady) {
-        qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, &w);
-        paper_rotors(xt, &in, k);
-    }
-    paper_body(m, xt, u, w, &t, k);
+    paper_stage(m, x, xt, &t0, h, steady, &in, u, &w, k);
     for (int i = 0; i < n; i++)
         x[i] += h6 * (acc[i] + k[i]);
 }

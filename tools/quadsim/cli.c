@@ -62,6 +62,47 @@ bool cli_opt_value(int argc, char **argv, int *i, const char *opt, const char **
     return true;
 }
 
+int cli_parse_options(const char *cmd, int argc, char **argv, const cli_option *opts, size_t n,
+                      bool *help)
+{
+    *help = false;
+    int i = 1;
+    while (i < argc) {
+        const char *arg = argv[i];
+        if (cli_is_help(arg)) {
+            *help = true;
+            return 0;
+        }
+        bool matched = false;
+        for (size_t k = 0; k < n && !matched; k++) {
+            if (opts[k].flag != NULL) {
+                if (strcmp(arg, opts[k].name) == 0) {
+                    *opts[k].flag = true;
+                    matched = true;
+                    i++;
+                }
+                continue;
+            }
+            const char *value;
+            bool missing;
+            if (cli_opt_value(argc, argv, &i, opts[k].name, &value, &missing)) {
+                if (missing)
+                    return cli_fail(cmd, "%s needs a value", opts[k].name);
+                if (*opts[k].value != NULL)
+                    return cli_fail(cmd, "%s given twice", opts[k].name);
+                *opts[k].value = value;
+                matched = true;
+            }
+        }
+        if (!matched) {
+            if (arg[0] == '-')
+                return cli_fail(cmd, "unknown option '%s' (see quadsim %s --help)", arg, cmd);
+            return cli_fail(cmd, "unexpected argument '%s' (see quadsim %s --help)", arg, cmd);
+        }
+    }
+    return 0;
+}
+
 int cli_parse_double(const char *s, double *out)
 {
     if (s == NULL || *s == '\0' || isspace((unsigned char)*s))

@@ -29,6 +29,20 @@ int cli_fail_runtime(const char *cmd, const char *fmt, ...) __attribute__((forma
 bool cli_opt_value(int argc, char **argv, int *i, const char *opt, const char **value,
                    bool *missing);
 
+/* One option of a subcommand: a value option (value != NULL) or a flag (flag != NULL). */
+typedef struct cli_option {
+    const char *name;   /* "--dt" */
+    const char **value; /* set to the option's value; given twice is an error */
+    bool *flag;         /* set true when present */
+} cli_option;
+
+/*
+ * Parse argv[1..] of subcommand cmd against opts. Returns 0 (with *help true when --help
+ * or -h was seen: stop there) or the exit code of the one-line error printed.
+ */
+int cli_parse_options(const char *cmd, int argc, char **argv, const cli_option *opts, size_t n,
+                      bool *help);
+
 /* A finite double, the whole string. 0 or -1. */
 int cli_parse_double(const char *s, double *out);
 

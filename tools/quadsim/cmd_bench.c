@@ -61,29 +61,20 @@ static void bench_init_state(qs_scalar *x, bool lag)
 int cmd_bench(int argc, char **argv)
 {
     uint64_t steps = 1000000, repeats = 7;
-    int i = 1;
-    while (i < argc) {
-        const char *value;
-        bool missing;
-        if (cli_is_help(argv[i])) {
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        }
-        if (cli_opt_value(argc, argv, &i, "--steps", &value, &missing)) {
-            if (missing)
-                return cli_fail(CMD, "--steps needs a value");
-            if (cli_parse_u64(value, 1, UINT64_C(1) << 40, &steps) != 0)
-                return cli_fail(CMD, "--steps: '%s' is not a whole number >= 1", value);
-        } else if (cli_opt_value(argc, argv, &i, "--repeats", &value, &missing)) {
-            if (missing)
-                return cli_fail(CMD, "--repeats needs a value");
-            if (cli_parse_u64(value, 1, MAX_REPEATS, &repeats) != 0)
-                return cli_fail(CMD, "--repeats: '%s' is not a whole number 1..%d", value,
-                                MAX_REPEATS);
-        } else {
-            return cli_fail(CMD, "unknown option '%s' (see quadsim bench --help)", argv[i]);
-        }
+    const char *steps_s = NULL, *repeats_s = NULL;
+    bool want_help;
+    const cli_option opts[] = { { "--steps", &steps_s, NULL }, { "--repeats", &repeats_s, NULL } };
+    int rc = cli_parse_options(CMD, argc, argv, opts, 2, &want_help);
+    if (rc != 0)
+        return rc;
+    if (want_help) {
+        fputs(help, stdout);
+        return CLI_EXIT_OK;
     }
+    if (steps_s != NULL && cli_parse_u64(steps_s, 1, UINT64_C(1) << 40, &steps) != 0)
+        return cli_fail(CMD, "--steps: '%s' is not a whole number >= 1", steps_s);
+    if (repeats_s != NULL && cli_parse_u64(repeats_s, 1, MAX_REPEATS, &repeats) != 0)
+        return cli_fail(CMD, "--repeats: '%s' is not a whole number 1..%d", repeats_s, MAX_REPEATS);
 
     printf("%-44s %-7s %12s %10s %12s\n", "case", "scalar", "steps", "ns/step", "steps/s");
     for (int lag = 0; lag <= 1; lag++) {

@@ -65,30 +65,22 @@ static double closed_form(const fig2_case *c, double a, double t)
 int cmd_fig2(int argc, char **argv)
 {
     double duration = 2.0, dt = 0.001;
-    int i = 1;
-    while (i < argc) {
-        const char *value;
-        bool missing;
-        if (cli_is_help(argv[i])) {
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        }
-        if (cli_opt_value(argc, argv, &i, "--duration", &value, &missing)) {
-            if (missing)
-                return cli_fail(CMD, "--duration needs a value");
-            if (cli_parse_double(value, &duration) != 0 || !(duration > 0))
-                return cli_fail(CMD, "--duration: '%s' is not a finite number > 0", value);
-        } else if (cli_opt_value(argc, argv, &i, "--dt", &value, &missing)) {
-            if (missing)
-                return cli_fail(CMD, "--dt needs a value");
-            if (cli_parse_double(value, &dt) != 0 || !(dt > 0))
-                return cli_fail(CMD, "--dt: '%s' is not a finite number > 0", value);
-        } else {
-            return cli_fail(CMD, "unknown option '%s' (see quadsim fig2 --help)", argv[i]);
-        }
+    const char *duration_s = NULL, *dt_s = NULL;
+    bool want_help;
+    const cli_option opts[] = { { "--duration", &duration_s, NULL }, { "--dt", &dt_s, NULL } };
+    int rc = cli_parse_options(CMD, argc, argv, opts, 2, &want_help);
+    if (rc != 0)
+        return rc;
+    if (want_help) {
+        fputs(help, stdout);
+        return CLI_EXIT_OK;
     }
+    if (duration_s != NULL && (cli_parse_double(duration_s, &duration) != 0 || !(duration > 0)))
+        return cli_fail(CMD, "--duration: '%s' is not a finite number > 0", duration_s);
+    if (dt_s != NULL && (cli_parse_double(dt_s, &dt) != 0 || !(dt > 0)))
+        return cli_fail(CMD, "--dt: '%s' is not a finite number > 0", dt_s);
     uint64_t n;
-    int rc = cli_whole_steps(CMD, duration, dt, &n);
+    rc = cli_whole_steps(CMD, duration, dt, &n);
     if (rc != 0)
         return rc;
 

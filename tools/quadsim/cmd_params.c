@@ -15,42 +15,21 @@ static const char help[] =
 
 #define CMD "params"
 
-static int take(const char *opt, const char *value, bool missing, const char **slot)
-{
-    if (missing)
-        return cli_fail(CMD, "%s needs a value", opt);
-    if (*slot != NULL)
-        return cli_fail(CMD, "%s given twice", opt);
-    *slot = value;
-    return 0;
-}
-
 int cmd_params(int argc, char **argv)
 {
     const char *preset = NULL, *file = NULL;
-    bool strict = false;
-    int rc, i = 1;
-    while (i < argc) {
-        const char *value;
-        bool missing;
-        if (cli_is_help(argv[i])) {
-            fputs(help, stdout);
-            return CLI_EXIT_OK;
-        }
-        if (strcmp(argv[i], "--strict") == 0) {
-            strict = true;
-            i++;
-        } else if (cli_opt_value(argc, argv, &i, "--preset", &value, &missing)) {
-            if ((rc = take("--preset", value, missing, &preset)) != 0)
-                return rc;
-        } else if (cli_opt_value(argc, argv, &i, "--params", &value, &missing)) {
-            if ((rc = take("--params", value, missing, &file)) != 0)
-                return rc;
-        } else if (argv[i][0] == '-') {
-            return cli_fail(CMD, "unknown option '%s' (see quadsim params --help)", argv[i]);
-        } else {
-            return cli_fail(CMD, "unexpected argument '%s' (see quadsim params --help)", argv[i]);
-        }
+    bool strict = false, want_help;
+    const cli_option opts[] = {
+        { "--preset", &preset, NULL },
+        { "--params", &file, NULL },
+        { "--strict", NULL, &strict },
+    };
+    int rc = cli_parse_options(CMD, argc, argv, opts, 3, &want_help);
+    if (rc != 0)
+        return rc;
+    if (want_help) {
+        fputs(help, stdout);
+        return CLI_EXIT_OK;
     }
     qs_params p;
     rc = cli_load_params(CMD, preset, file, strict, &p);

@@ -49,52 +49,16 @@ typedef struct run_args {
 static int parse_args(int argc, char **argv, run_args *a, bool *help_out)
 {
     memset(a, 0, sizeof *a);
-    *help_out = false;
-    struct {
-        const char *name;
-        const char **slot;
-    } opts[] = {
-        { "--model", &a->model }, { "--preset", &a->preset }, { "--params", &a->params },
-        { "--frame", &a->frame }, { "--dt", &a->dt },         { "--duration", &a->duration },
-        { "--ic", &a->ic },       { "--omega", &a->omega },   { "--esc", &a->esc },
-        { "--cmd", &a->cmd },     { "--every", &a->every },   { "--out", &a->out },
+    const cli_option opts[] = {
+        { "--model", &a->model, NULL },   { "--preset", &a->preset, NULL },
+        { "--params", &a->params, NULL }, { "--frame", &a->frame, NULL },
+        { "--dt", &a->dt, NULL },         { "--duration", &a->duration, NULL },
+        { "--ic", &a->ic, NULL },         { "--omega", &a->omega, NULL },
+        { "--esc", &a->esc, NULL },       { "--cmd", &a->cmd, NULL },
+        { "--every", &a->every, NULL },   { "--out", &a->out, NULL },
+        { "--strict", NULL, &a->strict }, { "--esc-arming", NULL, &a->arming },
     };
-    int i = 1;
-    while (i < argc) {
-        const char *arg = argv[i];
-        if (cli_is_help(arg)) {
-            *help_out = true;
-            return 0;
-        }
-        if (strcmp(arg, "--strict") == 0 || strcmp(arg, "--esc-arming") == 0) {
-            if (arg[2] == 's')
-                a->strict = true;
-            else
-                a->arming = true;
-            i++;
-            continue;
-        }
-        bool matched = false;
-        for (size_t k = 0; k < sizeof opts / sizeof opts[0]; k++) {
-            const char *value;
-            bool missing;
-            if (cli_opt_value(argc, argv, &i, opts[k].name, &value, &missing)) {
-                if (missing)
-                    return cli_fail(CMD, "%s needs a value", opts[k].name);
-                if (*opts[k].slot != NULL)
-                    return cli_fail(CMD, "%s given twice", opts[k].name);
-                *opts[k].slot = value;
-                matched = true;
-                break;
-            }
-        }
-        if (!matched) {
-            if (arg[0] == '-')
-                return cli_fail(CMD, "unknown option '%s' (see quadsim run --help)", arg);
-            return cli_fail(CMD, "unexpected argument '%s' (see quadsim run --help)", arg);
-        }
-    }
-    return 0;
+    return cli_parse_options(CMD, argc, argv, opts, sizeof opts / sizeof opts[0], help_out);
 }
 
 /* Apply --ic "name=value,..." to the state of model id. */
