@@ -20,6 +20,7 @@ qs_add_test(test_model_paper core/test_model_paper.c qs_core)
 # hal/
 qs_add_test(test_esc hal/test_esc.c qs_hal)
 qs_add_test(test_motor hal/test_motor.c qs_hal)
+qs_add_test(test_loop hal/test_loop.c qs_hal)
 # platform/posix/
 qs_add_test(test_param_file platform/posix/test_param_file.c qs_posix)
 # tools/: the quadsim command, run as a user runs it
@@ -36,3 +37,6 @@ add_test(NAME test_symbols
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake)
 # The README's library example must build and run.
 add_test(NAME example_fixed_step_loop COMMAND example_fixed_step_loop)
+add_test(NAME test_readme_example
+  COMMAND ${CMAKE_COMMAND} -DEXAMPLE=${PROJECT_SOURCE_DIR}/tools/examples/fixed_step_loop.c
+          -DREADME=${PROJECT_SOURCE_DIR}/README.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_example.cmake)
