@@ -1,4 +1,5 @@
 #include "qs/mixer.h"
+#include "qs/names.h"
 
 #include <stddef.h>
 #include <string.h>
@@ -13,13 +14,11 @@ qs_err qs_frame_by_name(const char *name, qs_frame_id *out)
 {
     if (name == NULL || out == NULL)
         return QS_ERR_ARG;
-    for (int i = 0; i < QS_FRAME_COUNT; i++) {
-        if (strcmp(qs_frame_names[i], name) == 0) {
-            *out = (qs_frame_id)i;
-            return QS_OK;
-        }
-    }
-    return QS_ERR_UNKNOWN_NAME;
+    const int i = qs_name_index(qs_frame_names, QS_FRAME_COUNT, name);
+    if (i < 0)
+        return QS_ERR_UNKNOWN_NAME;
+    *out = (qs_frame_id)i;
+    return QS_OK;
 }
 
 /* Corners as signs of (x, y): front-left, rear-left, rear-right, front-right. */

@@ -1,4 +1,5 @@
 #include "qs/vehicle.h"
+#include "qs/names.h"
 
 #include <string.h>
 
@@ -13,13 +14,11 @@ qs_err qs_model_by_name(const char *name, qs_model_id *out)
 {
     if (name == NULL || out == NULL)
         return QS_ERR_ARG;
-    for (int i = 0; i < QS_MODEL_COUNT; i++) {
-        if (strcmp(qs_model_names[i], name) == 0) {
-            *out = (qs_model_id)i;
-            return QS_OK;
-        }
-    }
-    return QS_ERR_UNKNOWN_NAME;
+    const int i = qs_name_index(qs_model_names, QS_MODEL_COUNT, name);
+    if (i < 0)
+        return QS_ERR_UNKNOWN_NAME;
+    *out = (qs_model_id)i;
+    return QS_OK;
 }
 
 size_t qs_model_state_size(qs_model_id id)

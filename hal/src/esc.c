@@ -1,4 +1,5 @@
 #include "hal/esc.h"
+#include "qs/names.h"
 
 #include <stddef.h>
 #include <string.h>
@@ -33,13 +34,11 @@ qs_err hal_esc_protocol_by_name(const char *name, hal_esc_protocol *out)
 {
     if (name == NULL || out == NULL)
         return QS_ERR_ARG;
-    for (int i = 0; i < HAL_ESC_PROTOCOL_COUNT; i++) {
-        if (strcmp(hal_esc_protocol_names[i], name) == 0) {
-            *out = (hal_esc_protocol)i;
-            return QS_OK;
-        }
-    }
-    return QS_ERR_UNKNOWN_NAME;
+    const int i = qs_name_index(hal_esc_protocol_names, HAL_ESC_PROTOCOL_COUNT, name);
+    if (i < 0)
+        return QS_ERR_UNKNOWN_NAME;
+    *out = (hal_esc_protocol)i;
+    return QS_OK;
 }
 
 bool hal_esc_protocol_is_pulse(hal_esc_protocol p)

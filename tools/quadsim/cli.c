@@ -63,14 +63,15 @@ bool cli_opt_value(int argc, char **argv, int *i, const char *opt, const char **
 }
 
 int cli_parse_options(const char *cmd, int argc, char **argv, const cli_option *opts, size_t n,
-                      bool *help)
+                      const char *help_text, bool *done)
 {
-    *help = false;
+    *done = false;
     int i = 1;
     while (i < argc) {
         const char *arg = argv[i];
         if (cli_is_help(arg)) {
-            *help = true;
+            fputs(help_text, stdout);
+            *done = true;
             return 0;
         }
         bool matched = false;

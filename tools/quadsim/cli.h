@@ -37,11 +37,12 @@ typedef struct cli_option {
 } cli_option;
 
 /*
- * Parse argv[1..] of subcommand cmd against opts. Returns 0 (with *help true when --help
- * or -h was seen: stop there) or the exit code of the one-line error printed.
+ * Parse argv[1..] of subcommand cmd against opts. On --help or -h: help_text is printed on
+ * stdout and *done set (the caller returns 0). Returns 0 or the exit code of the one-line
+ * error printed.
  */
 int cli_parse_options(const char *cmd, int argc, char **argv, const cli_option *opts, size_t n,
-                      bool *help);
+                      const char *help_text, bool *done);
 
 /* A finite double, the whole string. 0 or -1. */
 int cli_parse_double(const char *s, double *out);

@@ -62,15 +62,11 @@ int cmd_bench(int argc, char **argv)
 {
     uint64_t steps = 1000000, repeats = 7;
     const char *steps_s = NULL, *repeats_s = NULL;
-    bool want_help;
+    bool done;
     const cli_option opts[] = { { "--steps", &steps_s, NULL }, { "--repeats", &repeats_s, NULL } };
-    int rc = cli_parse_options(CMD, argc, argv, opts, 2, &want_help);
-    if (rc != 0)
+    int rc = cli_parse_options(CMD, argc, argv, opts, 2, help, &done);
+    if (rc != 0 || done)
         return rc;
-    if (want_help) {
-        fputs(help, stdout);
-        return CLI_EXIT_OK;
-    }
     if (steps_s != NULL && cli_parse_u64(steps_s, 1, UINT64_C(1) << 40, &steps) != 0)
         return cli_fail(CMD, "--steps: '%s' is not a whole number >= 1", steps_s);
     if (repeats_s != NULL && cli_parse_u64(repeats_s, 1, MAX_REPEATS, &repeats) != 0)

@@ -66,15 +66,11 @@ int cmd_fig2(int argc, char **argv)
 {
     double duration = 2.0, dt = 0.001;
     const char *duration_s = NULL, *dt_s = NULL;
-    bool want_help;
+    bool done;
     const cli_option opts[] = { { "--duration", &duration_s, NULL }, { "--dt", &dt_s, NULL } };
-    int rc = cli_parse_options(CMD, argc, argv, opts, 2, &want_help);
-    if (rc != 0)
+    int rc = cli_parse_options(CMD, argc, argv, opts, 2, help, &done);
+    if (rc != 0 || done)
         return rc;
-    if (want_help) {
-        fputs(help, stdout);
-        return CLI_EXIT_OK;
-    }
     if (duration_s != NULL && (cli_parse_double(duration_s, &duration) != 0 || !(duration > 0)))
         return cli_fail(CMD, "--duration: '%s' is not a finite number > 0", duration_s);
     if (dt_s != NULL && (cli_parse_double(dt_s, &dt) != 0 || !(dt > 0)))

@@ -18,19 +18,15 @@ static const char help[] =
 int cmd_params(int argc, char **argv)
 {
     const char *preset = NULL, *file = NULL;
-    bool strict = false, want_help;
+    bool strict = false, done;
     const cli_option opts[] = {
         { "--preset", &preset, NULL },
         { "--params", &file, NULL },
         { "--strict", NULL, &strict },
     };
-    int rc = cli_parse_options(CMD, argc, argv, opts, 3, &want_help);
-    if (rc != 0)
+    int rc = cli_parse_options(CMD, argc, argv, opts, 3, help, &done);
+    if (rc != 0 || done)
         return rc;
-    if (want_help) {
-        fputs(help, stdout);
-        return CLI_EXIT_OK;
-    }
     qs_params p;
     rc = cli_load_params(CMD, preset, file, strict, &p);
     if (rc != 0)

@@ -58,7 +58,7 @@ static int parse_args(int argc, char **argv, run_args *a, bool *help_out)
         { "--every", &a->every, NULL },   { "--out", &a->out, NULL },
         { "--strict", NULL, &a->strict }, { "--esc-arming", NULL, &a->arming },
     };
-    return cli_parse_options(CMD, argc, argv, opts, sizeof opts / sizeof opts[0], help_out);
+    return cli_parse_options(CMD, argc, argv, opts, sizeof opts / sizeof opts[0], help, help_out);
 }
 
 /* Apply --ic "name=value,..." to the state of model id. */
@@ -148,12 +148,8 @@ int cmd_run(int argc, char **argv)
     run_args a;
     bool want_help;
     int rc = parse_args(argc, argv, &a, &want_help);
-    if (rc != 0)
+    if (rc != 0 || want_help)
         return rc;
-    if (want_help) {
-        fputs(help, stdout);
-        return CLI_EXIT_OK;
-    }
 
     qs_model_id model = QS_MODEL_PAPER;
     if (a.model != NULL && qs_model_by_name(a.model, &model) != QS_OK)
