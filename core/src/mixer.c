@@ -101,14 +101,21 @@ qs_err qs_mixer_init(qs_mixer *m, const qs_frame *f)
             if (qs_abs(mat[k][i]) > scale)
                 scale = qs_abs(mat[k][i]);
         }
-        if (!(scale > 0))
+        /* d = 0 everywhere is a vehicle without yaw authority, not a broken table. */
+        if (!(scale > 0) && k != 3)
             return QS_ERR_GEOMETRY;
+        if (!(scale > 0))
+            scale = QS_K(1.0);
         m->scale[k] = scale;
         for (int i = 0; i < QS_ROTOR_COUNT; i++)
             m->coef[k][i] = mat[k][i] / scale;
     }
-    /* Singular if the normalised rows are dependent (scale-free test). */
-    if (!(qs_abs(det4((const qs_scalar(*)[4])m->coef)) > QS_K(1e-6)))
+    /* Singular if the normalised rows are dependent (scale-free test); a zero yaw row
+       (d = 0) is allowed and leaves U4 = 0. */
+    bool yaw_zero = true;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        yaw_zero = yaw_zero && m->coef[3][i] == 0;
+    if (!yaw_zero && !(qs_abs(det4((const qs_scalar(*)[4])m->coef)) > QS_K(1e-6)))
         return QS_ERR_GEOMETRY;
     return QS_OK;
 }

@@ -5,7 +5,7 @@ add_library(qs_posix STATIC
   src/sim_platform.c)
 target_include_directories(qs_posix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(qs_posix PUBLIC qs_hal qs_core PRIVATE qs_flags)
-# POSIX functions (mkstemp, fsync) under -std=c11.
-target_compile_definitions(qs_posix PRIVATE _POSIX_C_SOURCE=200809L)
+# POSIX/XSI functions (mkstemp, lstat, realpath) under -std=c11.
+target_compile_definitions(qs_posix PRIVATE _XOPEN_SOURCE=700)
 # Messages go into fixed buffers and are cut short on purpose when a path is huge.
 target_compile_options(qs_posix PRIVATE -Wno-format-truncation)

@@ -127,6 +127,15 @@ static void test_errors(void)
     g.rotor[0].spin = 0;
     QS_CHECK_INT(qs_mixer_init(&m, &g), QS_ERR_ARG);
     QS_CHECK_INT(qs_frame_preset(QS_FRAME_COUNT, &P, &f), QS_ERR_ARG);
+    /* d = 0 (allowed by the parameters): no yaw torque, but a working mixer. */
+    g = f;
+    for (int i = 0; i < 4; i++)
+        g.rotor[i].drag_coeff_n_m_s2 = 0;
+    QS_CHECK_INT(qs_mixer_init(&m, &g), QS_OK);
+    qs_scalar om[4] = { 900, 800, 850, 700 }, u[4], w;
+    qs_mixer_apply(&m, om, u, &w);
+    QS_CHECK(u[3] == 0);
+    QS_CHECK(u[0] > 0 && u[1] != 0);
 }
 
 int main(void)

@@ -838,6 +838,31 @@ static void teardown(void)
     (void)rmdir(scratch);
 }
 
+/* --out naming a device or a symbolic link: the device is written, never replaced by a
+   renamed regular file; the link keeps pointing at its file, which gets the output. */
+static void test_out_special(void)
+{
+    result r = run_q(ARGS("run", "--omega", "1,1,1,1", "--duration", "0.01", "--out", "/dev/null"));
+    QS_CHECK_INT(r.status, 0);
+    result_free(&r);
+    struct stat st;
+    QS_CHECK(stat("/dev/null", &st) == 0 && S_ISCHR(st.st_mode));
+
+    QS_CHECK(symlink("target.csv", "link.csv") == 0);
+    r = run_q(ARGS("run", "--omega", "1,1,1,1", "--duration", "0.01", "--out", "link.csv"));
+    QS_CHECK_INT(r.status, 0);
+    result_free(&r);
+    QS_CHECK(lstat("link.csv", &st) == 0 && S_ISLNK(st.st_mode));
+    QS_CHECK(stat("target.csv", &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0);
+    /* Again, now that the target exists (the temporary-file path): still a link. */
+    r = run_q(ARGS("run", "--omega", "1,1,1,1", "--duration", "0.01", "--out", "link.csv"));
+    QS_CHECK_INT(r.status, 0);
+    result_free(&r);
+    QS_CHECK(lstat("link.csv", &st) == 0 && S_ISLNK(st.st_mode));
+    unlink("link.csv");
+    unlink("target.csv");
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -850,6 +875,7 @@ int main(int argc, char **argv)
         QS_CHECK(!"setup of the scratch directory");
         return qs_test_finish("test_cli");
     }
+    test_out_special();
     result v = run_q(ARGS("--version"));
     scalar_float = strstr(v.out, "scalar float") != NULL;
     QS_CHECK(scalar_float || strstr(v.out, "scalar double") != NULL);

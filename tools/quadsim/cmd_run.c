@@ -36,7 +36,9 @@ static const char help[] =
     "                        the final step is always written\n"
     "  --out FILE            output file (default standard output); written only on success\n"
     "\n"
-    "Exactly one of --omega and --esc/--cmd. Exit status: 0 ok, 1 I/O failure, 2 bad input.\n";
+    "Exactly one of --omega and --esc/--cmd. Exit status: 0 ok, 1 I/O failure while\n"
+    "writing, 2 bad input (including an unreadable --params file or an --out path that\n"
+    "cannot be created).\n";
 
 #define CMD "run"
 
@@ -245,6 +247,8 @@ int cmd_run(int argc, char **argv)
     posix_out out;
     if (posix_out_open(&out, a.out, msg) != 0)
         return cli_fail(CMD, "%s", msg);
+    /* Time as integrated: in a float build (float)dt differs from the decimal dt. */
+    dt = (double)v.rk4.h_s;
     posix_sim_init(&sim, &v, dt, nsteps, every, out.f);
     if (a.esc != NULL) {
         memcpy(sim.input, inputs, sizeof inputs);

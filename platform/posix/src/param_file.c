@@ -1,5 +1,6 @@
 #include "posix/param_file.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -19,7 +20,7 @@ static int fail(char msg[POSIX_MSG_MAX], const char *fmt, ...)
 int posix_parse_scalar(const char *s, qs_scalar *out)
 {
     /* strtod would skip leading blanks; a value is the whole string or nothing. */
-    if (s == NULL || *s == '\0' || *s == ' ' || *s == '\t')
+    if (s == NULL || *s == '\0' || isspace((unsigned char)*s))
         return -1;
     char *end = NULL;
     errno = 0;

@@ -1,7 +1,8 @@
 /*
  * All-or-nothing output files: written to a temporary file beside the target and renamed
  * over it only on success, so a failed run leaves the target neither created nor touched.
- * Standard output (path NULL or "-") is written directly.
+ * Standard output (path NULL or "-"), devices and FIFOs are written directly; a symbolic
+ * link is followed (the file it names is replaced).
  */
 #ifndef POSIX_OUT_FILE_H
 #define POSIX_OUT_FILE_H
@@ -13,7 +14,7 @@
 
 typedef struct posix_out {
     FILE *f;          /* write here */
-    bool is_stdout;
+    bool is_stdout;   /* written directly: standard output, a device or a FIFO */
     char path[4096];  /* final name */
     char tmp[4110];   /* temporary name */
 } posix_out;
