@@ -247,8 +247,6 @@ int cmd_run(int argc, char **argv)
     posix_out out;
     if (posix_out_open(&out, a.out, msg) != 0)
         return cli_fail(CMD, "%s", msg);
-    /* Time as integrated: in a float build (float)dt differs from the decimal dt. */
-    dt = (double)v.rk4.h_s;
     posix_sim_init(&sim, &v, dt, nsteps, every, out.f);
     if (a.esc != NULL) {
         memcpy(sim.input, inputs, sizeof inputs);
