@@ -18,6 +18,8 @@ add_library(qs_core STATIC
   src/quat.c
   src/sensors.c
   src/linalg.c
+  src/linearize.c
+  src/trim.c
   src/vehicle.c)
 target_include_directories(qs_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -20,6 +20,7 @@ qs_add_test(test_model_paper core/test_model_paper.c qs_core)
 qs_add_test(test_model_rigid core/test_model_rigid.c qs_core)
 qs_add_test(test_sensors core/test_sensors.c qs_core)
 qs_add_test(test_linalg core/test_linalg.c qs_core)
+qs_add_test(test_linearize core/test_linearize.c qs_core)
 # hal/
 qs_add_test(test_esc hal/test_esc.c qs_hal)
 qs_add_test(test_motor hal/test_motor.c qs_hal)

@@ -19,6 +19,8 @@ const char *qs_strerror(int code)
     case QS_ERR_INERTIA_TENSOR: return "makes the inertia tensor not positive definite";
     case QS_ERR_GROUND_STIFF:
         return "dt too large for the ground contact (RK4 needs dt * fastest contact rate < 2.5)";
+    case QS_ERR_TRIM:
+        return "no hover trim: a rotor would need negative thrust or a speed above omega_max_rad_s";
     }
     return "unknown error";
 }

@@ -1036,3 +1036,82 @@ qs_err qs_eig_structure(size_t n, const double *a, size_t lda, double rtol, qs_e
         }
     return QS_OK;
 }
+
+/* c = a b, all n x n with stride QS_MAT_MAX; c distinct from a and b. */
+static void mat_mul_n(int n, double a[QS_MAT_MAX][QS_MAT_MAX], double b[QS_MAT_MAX][QS_MAT_MAX],
+                      double c[QS_MAT_MAX][QS_MAT_MAX])
+{
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double s = 0;
+            for (int k = 0; k < n; k++)
+                s += a[i][k] * b[k][j];
+            c[i][j] = s;
+        }
+}
+
+qs_err qs_mat_expm(size_t n, const double *a, size_t lda, double t, double *out, size_t ldo)
+{
+    qs_err e = check_input(a, n, n, lda, QS_MAT_MAX, QS_MAT_MAX);
+    if (e != QS_OK)
+        return e;
+    if (out == NULL || ldo < n)
+        return QS_ERR_ARG;
+    if (!isfinite(t))
+        return QS_ERR_NONFINITE;
+    const int ni = (int)n;
+    double b[QS_MAT_MAX][QS_MAT_MAX], term[QS_MAT_MAX][QS_MAT_MAX], next[QS_MAT_MAX][QS_MAT_MAX],
+        sum[QS_MAT_MAX][QS_MAT_MAX];
+    /* ||t A||_1, then the power of two that brings it to <= 1/2 (exact scaling) */
+    double norm = 0;
+    for (int j = 0; j < ni; j++) {
+        double col = 0;
+        for (int i = 0; i < ni; i++)
+            col += fabs(t * a[(size_t)i * lda + (size_t)j]);
+        norm = fmax(norm, col);
+    }
+    if (!isfinite(norm))
+        return QS_ERR_NONFINITE;
+    int s = 0;
+    if (norm > 0.5) {
+        (void)frexp(norm / 0.5, &s); /* norm / 2^s <= 1/2 */
+        if (s > 1000)
+            return QS_ERR_NONFINITE;
+    }
+    const double scale = ldexp(t, -s);
+    for (int i = 0; i < ni; i++)
+        for (int j = 0; j < ni; j++) {
+            b[i][j] = scale * a[(size_t)i * lda + (size_t)j];
+            term[i][j] = i == j ? 1.0 : 0.0;
+            sum[i][j] = term[i][j];
+        }
+    /* sum = I + B + B^2/2! + ..., term = B^k / k! */
+    for (int k = 1; k <= 30; k++) {
+        mat_mul_n(ni, term, b, next);
+        double tmax = 0, smax = 0;
+        for (int i = 0; i < ni; i++)
+            for (int j = 0; j < ni; j++) {
+                term[i][j] = next[i][j] / k;
+                sum[i][j] += term[i][j];
+                tmax = fmax(tmax, fabs(term[i][j]));
+                smax = fmax(smax, fabs(sum[i][j]));
+            }
+        if (tmax <= DBL_EPSILON * 0.0625 * smax)
+            break;
+    }
+    for (int q = 0; q < s; q++) {
+        mat_mul_n(ni, sum, sum, next);
+        for (int i = 0; i < ni; i++)
+            for (int j = 0; j < ni; j++)
+                sum[i][j] = next[i][j];
+    }
+    for (int i = 0; i < ni; i++)
+        for (int j = 0; j < ni; j++) {
+            if (!isfinite(sum[i][j]))
+                return QS_ERR_NONFINITE;
+        }
+    for (int i = 0; i < ni; i++)
+        for (int j = 0; j < ni; j++)
+            out[(size_t)i * ldo + (size_t)j] = sum[i][j] + 0.0;
+    return QS_OK;
+}

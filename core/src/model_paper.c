@@ -64,6 +64,16 @@ void qs_paper_deriv(const qs_paper_model *m, const qs_scalar x[QS_PAPER_NX],
     paper_rotors(x, in, dxdt);
 }
 
+void qs_paper_body_deriv(const qs_paper_model *m, const qs_scalar x[QS_PAPER_NX],
+                         const qs_scalar u[4], qs_scalar w_rad_s,
+                         qs_scalar dxdt[QS_PAPER_OMEGA1])
+{
+    paper_trig t;
+    qs_sincos(x[QS_PAPER_PHI], &t.s_phi, &t.c_phi);
+    qs_sincos(x[QS_PAPER_THETA], &t.s_theta, &t.c_theta);
+    paper_body(m, x, u, w_rad_s, &t, dxdt);
+}
+
 /*
  * sin and cos of a + delta from s0 = sin a, c0 = cos a (the angle addition theorem), for a
  * stage angle a little away from the step's start. For |delta| <= 1/32 the series of sin

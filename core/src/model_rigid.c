@@ -270,6 +270,13 @@ void qs_rigid_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
     rigid_body(m, x, u, w, dw, dxdt);
 }
 
+void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
+                         const qs_scalar u[4], qs_scalar w_rad_s,
+                         qs_scalar dxdt[QS_RIGID_OMEGA1])
+{
+    rigid_body(m, x, u, w_rad_s, 0, dxdt);
+}
+
 /* k = f(xs) at one stage; when the rotors are steady, u and w are the step's. */
 static QS_ALWAYS_INLINE void rigid_stage(const qs_rigid_model *m, const qs_scalar *xs, bool steady,
                                const qs_rotor_input *in, qs_scalar u[4], qs_scalar *w,

@@ -18,7 +18,8 @@ typedef enum qs_err {
     QS_ERR_STEP_UNSTABLE = -9,    /* dt too large for RK4 on the motor lag (dt > 2.78 tau) */
     QS_ERR_GEOMETRY = -10,        /* rotor table cannot give roll, pitch and yaw torque */
     QS_ERR_INERTIA_TENSOR = -11,  /* inertia tensor with products is not positive definite */
-    QS_ERR_GROUND_STIFF = -12     /* dt too large for the ground contact's spring/damper/friction */
+    QS_ERR_GROUND_STIFF = -12,    /* dt too large for the ground contact's spring/damper/friction */
+    QS_ERR_TRIM = -13             /* no hover trim: a rotor would need W < 0 or Omega > omega_max */
 } qs_err;
 
 /* Short English description of code, never NULL ("unknown error" for other values). */

@@ -30,10 +30,10 @@
 
 /* Largest square matrix: the largest model state (rigid body 13 + 4 rotors). */
 #define QS_MAT_MAX 17
-/* Widest matrix for the rank: a controllability matrix n x (n m) with m <= 4 inputs. */
-#define QS_MAT_MAX_COLS (4 * QS_MAT_MAX)
-/* Most inputs of qs_mat_ctrb_rank. */
-#define QS_CTRB_MAX_INPUTS 4
+/* Most inputs of qs_mat_ctrb_rank: four rotor speeds, or U1..U4 and w. */
+#define QS_CTRB_MAX_INPUTS 5
+/* Widest matrix for the rank: a controllability matrix n x (n m) with m <= 5 inputs. */
+#define QS_MAT_MAX_COLS (QS_CTRB_MAX_INPUTS * QS_MAT_MAX)
 /* Double-shift QR sweeps allowed per deflation: QS_EIG_MAX_ITS_PER_ROW max(10, n) for the
    n x n block left after balancing (LAPACK's dlahqr limit), the count restarting after
    each eigenvalue or pair splits off; exceptional shifts after 10, 20, 30, ... of them.
@@ -212,5 +212,21 @@ qs_err qs_mat_rank(size_t m, size_t n, const double *a, size_t lda, double rtol,
  */
 qs_err qs_mat_ctrb_rank(size_t n, size_t m, const double *a, size_t lda, const double *b,
                         size_t ldb, double rtol, size_t *rank);
+
+/*
+ * out = exp(t A) for the n x n matrix a (1 <= n <= QS_MAT_MAX), t finite: the exact solution
+ * operator of dx/dt = A x (x(t) = exp(t A) x(0)). out (leading dimension ldo >= n) must not
+ * overlap a.
+ *
+ * Method: scaling and squaring with a Taylor series. B = t A / 2^s with s the smallest
+ * whole number such that ||B||_1 <= 1/2; exp(B) by its Taylor series to the first term
+ * below eps (at most 30 terms; the remainder after degree m is < 2 ||B||^(m+1)/(m+1)!);
+ * then s squarings. For a nilpotent A (A^k = 0, the paper model at hover) the series ends by
+ * itself and the result is the polynomial I + tA + ... + (tA)^(k-1)/(k-1)!, exact up to
+ * rounding. Relative error a few n eps cond; the squarings can lose accuracy for strongly
+ * non-normal A with ||tA|| >> 1 (Moler and Van Loan's "Nineteen dubious ways").
+ * Returns QS_OK, QS_ERR_ARG or QS_ERR_NONFINITE (an input or the result).
+ */
+qs_err qs_mat_expm(size_t n, const double *a, size_t lda, double t, double *out, size_t ldo);
 
 #endif /* QS_LINALG_H */

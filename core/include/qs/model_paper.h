@@ -66,6 +66,15 @@ void qs_paper_deriv(const qs_paper_model *m, const qs_scalar x[QS_PAPER_NX],
                     const qs_rotor_input *in, qs_scalar dxdt[QS_PAPER_NX]);
 
 /*
+ * The 12 body derivatives (eq. 6, 10, 11) for generalised inputs given directly: u = U1..U4
+ * (N, N m, N m, N m) and w_rad_s = w, in place of the mixer's values from x's rotor
+ * speeds (which are not read). For the linearisation with (U, w) as inputs (qs/linearize.h).
+ */
+void qs_paper_body_deriv(const qs_paper_model *m, const qs_scalar x[QS_PAPER_NX],
+                         const qs_scalar u[4], qs_scalar w_rad_s,
+                         qs_scalar dxdt[QS_PAPER_OMEGA1]);
+
+/*
  * One RK4 step of h = ws->h_s with rotor commands omega_cmd_rad_s held over the step
  * (steady-state targets of the motor lag), x updated in place.
  */

@@ -97,6 +97,16 @@ qs_err qs_rigid_init(qs_rigid_model *m, const qs_params *p, const qs_frame *f, q
 void qs_rigid_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
                     const qs_rotor_input *in, qs_scalar dxdt[QS_RIGID_NX]);
 
+/*
+ * The 13 body derivatives for generalised inputs given directly: u = U1..U4 (N, N m, N m,
+ * N m) and w_rad_s = w in place of the mixer's values from x's rotor speeds (not read),
+ * rotors steady (no reaction of rotor acceleration). Drag, damping and the ground as set
+ * up in m. For the linearisation with (U, w) as inputs (qs/linearize.h).
+ */
+void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
+                         const qs_scalar u[4], qs_scalar w_rad_s,
+                         qs_scalar dxdt[QS_RIGID_OMEGA1]);
+
 /* One RK4 step of h = ws->h_s, commands held over the step, then the renormalisation. */
 void qs_rigid_step(const qs_rigid_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
                    qs_scalar x[QS_RIGID_NX], const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT]);

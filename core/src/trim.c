@@ -1,0 +1,112 @@
+#include "qs/trim.h"
+
+#include <math.h>
+
+/* Solve the 4 x 4 system m w = rhs in place by Gaussian elimination with partial pivoting.
+   Returns false when a pivot is 0 (cannot happen for a mixer qs_mixer_init accepted). */
+static bool solve4(double m[4][4], double rhs[4], double w[4])
+{
+    for (int c = 0; c < 4; c++) {
+        int piv = c;
+        for (int r = c + 1; r < 4; r++)
+            if (fabs(m[r][c]) > fabs(m[piv][c]))
+                piv = r;
+        if (m[piv][c] == 0)
+            return false;
+        if (piv != c) {
+            for (int k = 0; k < 4; k++) {
+                const double t = m[c][k];
+                m[c][k] = m[piv][k];
+                m[piv][k] = t;
+            }
+            const double t = rhs[c];
+            rhs[c] = rhs[piv];
+            rhs[piv] = t;
+        }
+        for (int r = c + 1; r < 4; r++) {
+            const double f = m[r][c] / m[c][c];
+            for (int k = c; k < 4; k++)
+                m[r][k] -= f * m[c][k];
+            rhs[r] -= f * rhs[c];
+        }
+    }
+    for (int r = 3; r >= 0; r--) {
+        double s = rhs[r];
+        for (int k = r + 1; k < 4; k++)
+            s -= m[r][k] * w[k];
+        w[r] = s / m[r][r];
+    }
+    return true;
+}
+
+static double max3_abs(qs_scalar a, qs_scalar b, qs_scalar c)
+{
+    double m = fabs((double)a);
+    if (fabs((double)b) > m)
+        m = fabs((double)b);
+    if (fabs((double)c) > m)
+        m = fabs((double)c);
+    return m;
+}
+
+qs_err qs_trim_hover(const qs_vehicle *v, const qs_params *p, qs_trim *out)
+{
+    if (v == NULL || p == NULL || out == NULL ||
+        (v->model != QS_MODEL_PAPER && v->model != QS_MODEL_RIGID))
+        return QS_ERR_ARG;
+    const bool rigid = v->model == QS_MODEL_RIGID;
+    const qs_mixer *mx = rigid ? &v->m.rigid.mixer : &v->m.paper.mixer;
+    const double g = (double)(rigid ? v->m.rigid.gravity_m_s2 : v->m.paper.gravity_m_s2);
+    const double mass = 1.0 / (double)(rigid ? v->m.rigid.inv_mass_1_kg : v->m.paper.inv_mass_1_kg);
+
+    double m[4][4], rhs[4] = { mass * g, 0, 0, 0 }, w[4];
+    for (int k = 0; k < 4; k++)
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            m[k][i] = (double)mx->scale[k] * (double)mx->coef[k][i];
+    if (!solve4(m, rhs, w))
+        return QS_ERR_ARG;
+    bool ok = true;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        const double om = w[i] >= 0 ? sqrt(w[i]) : -sqrt(-w[i]);
+        out->omega_rad_s[i] = (qs_scalar)om;
+        ok = ok && w[i] > 0 && out->omega_rad_s[i] <= p->omega_max_rad_s;
+    }
+
+    /* The tolerances: the model's sums cancel terms of size M g (force) and |x_i| b_i W_i,
+       d_i W_i (torques); a few roundings of each is all the residual may be. */
+    double torque_n_m = 0;
+    for (int k = 1; k < 4; k++)
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            torque_n_m += fabs((double)mx->scale[k] * (double)mx->coef[k][i] * (w[i] > 0 ? w[i] : 0));
+    const double eps = QS_SCALAR_EPSILON;
+    double i_min = (double)p->ixx_kg_m2;
+    if ((double)p->iyy_kg_m2 < i_min)
+        i_min = (double)p->iyy_kg_m2;
+    if ((double)p->izz_kg_m2 < i_min)
+        i_min = (double)p->izz_kg_m2;
+    out->accel_tol_m_s2 = 64 * eps * g;
+    out->ang_accel_tol_rad_s2 = 64 * eps * torque_n_m / i_min;
+
+    /* The check, by the model's own code, at rest and level with ideal motors. */
+    qs_scalar x[QS_STATE_MAX] = { 0 }, dxdt[QS_STATE_MAX] = { 0 }, u[4], wsum;
+    const size_t r1 = qs_model_rotor_index(v->model);
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        x[r1 + (size_t)i] = out->omega_rad_s[i] > 0 ? out->omega_rad_s[i] : 0;
+    qs_mixer_apply(mx, &x[r1], u, &wsum);
+    if (rigid) {
+        qs_rigid_model free_flight = v->m.rigid;
+        free_flight.ground = false;
+        x[QS_RIGID_QW] = QS_K(1.0);
+        qs_rigid_body_deriv(&free_flight, x, u, wsum, dxdt);
+        out->accel_m_s2 = max3_abs(dxdt[QS_RIGID_VX], dxdt[QS_RIGID_VY], dxdt[QS_RIGID_VZ]);
+        out->ang_accel_rad_s2 = max3_abs(dxdt[QS_RIGID_P], dxdt[QS_RIGID_Q], dxdt[QS_RIGID_R]);
+    } else {
+        qs_paper_body_deriv(&v->m.paper, x, u, wsum, dxdt);
+        out->accel_m_s2 = max3_abs(dxdt[QS_PAPER_VX], dxdt[QS_PAPER_VY], dxdt[QS_PAPER_VZ]);
+        out->ang_accel_rad_s2 =
+            max3_abs(dxdt[QS_PAPER_DPHI], dxdt[QS_PAPER_DTHETA], dxdt[QS_PAPER_DPSI]);
+    }
+    ok = ok && out->accel_m_s2 <= out->accel_tol_m_s2 &&
+         out->ang_accel_rad_s2 <= out->ang_accel_tol_rad_s2;
+    return ok ? QS_OK : QS_ERR_TRIM;
+}
