@@ -5,6 +5,7 @@ add_executable(quadsim
   quadsim/cmd_params.c
   quadsim/cmd_bench.c
   quadsim/cmd_fig2.c
+  quadsim/cmd_lin.c
   quadsim/baseline.c)
 target_link_libraries(quadsim PRIVATE qs_posix qs_hal qs_core qs_flags m)
 target_compile_definitions(quadsim PRIVATE _POSIX_C_SOURCE=200809L)

@@ -56,15 +56,20 @@ qs_err qs_trim_hover(const qs_vehicle *v, const qs_params *p, qs_trim *out)
         return QS_ERR_ARG;
     const bool rigid = v->model == QS_MODEL_RIGID;
     const qs_mixer *mx = rigid ? &v->m.rigid.mixer : &v->m.paper.mixer;
-    const double g = (double)(rigid ? v->m.rigid.gravity_m_s2 : v->m.paper.gravity_m_s2);
-    const double mass = 1.0 / (double)(rigid ? v->m.rigid.inv_mass_1_kg : v->m.paper.inv_mass_1_kg);
+    const double g = (double)p->gravity_m_s2, mass = (double)p->mass_kg;
 
-    double m[4][4], rhs[4] = { mass * g, 0, 0, 0 }, w[4];
+    /* Row k of the mix is scale_k sum_i coef_ki W_i, so W = (M g / scale_0) y with
+       coef y = (1, 0, 0, 0). For a symmetric frame coef is +-1 and y = 1/4 comes out of the
+       elimination exactly (small dyadic numbers), so all four W_i are the same M g / (4 b)
+       to the bit, and the body feels exactly no torque. */
+    double m[4][4], rhs[4] = { 1, 0, 0, 0 }, w[4];
     for (int k = 0; k < 4; k++)
         for (int i = 0; i < QS_ROTOR_COUNT; i++)
-            m[k][i] = (double)mx->scale[k] * (double)mx->coef[k][i];
+            m[k][i] = (double)mx->coef[k][i];
     if (!solve4(m, rhs, w))
         return QS_ERR_ARG;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        w[i] *= mass * g / (double)mx->scale[0];
     bool ok = true;
     for (int i = 0; i < QS_ROTOR_COUNT; i++) {
         const double om = w[i] >= 0 ? sqrt(w[i]) : -sqrt(-w[i]);

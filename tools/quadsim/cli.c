@@ -211,3 +211,74 @@ int cli_whole_steps(const char *cmd, double duration_s, double dt_s, uint64_t *s
 {
     return cli_steps(cmd, "--duration", duration_s, dt_s, false, steps);
 }
+
+int cli_apply_ic(const char *cmd, const char *spec, qs_model_id id, qs_scalar *x, bool set[QS_IC_COUNT])
+{
+    const size_t n = QS_IC_COUNT;
+    const char *p = spec;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        char item[160];
+        if (len >= sizeof item)
+            return cli_fail(cmd, "--ic: item too long");
+        memcpy(item, p, len);
+        item[len] = '\0';
+        char *eq = strchr(item, '=');
+        if (eq == NULL)
+            return cli_fail(cmd, "--ic: '%s' is not NAME=VALUE", item);
+        *eq = '\0';
+        size_t k = 0;
+        while (k < n && strcmp(qs_model_ic_name(id, k), item) != 0)
+            k++;
+        if (k == n) {
+            char names[512] = "";
+            for (size_t j = 0; j < n; j++) {
+                strncat(names, j ? " " : "", sizeof names - strlen(names) - 1);
+                strncat(names, qs_model_ic_name(id, j), sizeof names - strlen(names) - 1);
+            }
+            return cli_fail(cmd, "--ic: unknown state '%s' (model %s has: %s)", item,
+                            qs_model_names[id], names);
+        }
+        if (set[k])
+            return cli_fail(cmd, "--ic: state '%s' given twice", item);
+        qs_scalar v;
+        if (posix_parse_scalar(eq + 1, &v) != 0)
+            return cli_fail(cmd, "--ic: '%s' is not a finite number (state '%s')", eq + 1, item);
+        if (k >= QS_IC_ROTOR1 && v < 0)
+            return cli_fail(cmd, "--ic: rotor speed %s must be >= 0", item);
+        x[k] = v;
+        set[k] = true;
+        if (comma == NULL)
+            break;
+        p = comma + 1;
+    }
+    return 0;
+}
+
+int cli_four_values(const char *cmd, const char *opt, const char *s, double v[4])
+{
+    char bad[128];
+    int n = cli_parse_list(s, v, 4, bad, sizeof bad);
+    if (n < 0)
+        return cli_fail(cmd, "%s: '%s' is not a finite number", opt, bad);
+    if (n != 4)
+        return cli_fail(cmd, "%s: expected 4 comma-separated values, got %d", opt, n);
+    return 0;
+}
+
+int cli_model(const char *cmd, const char *name, qs_model_id *out)
+{
+    if (qs_model_by_name(name, out) != QS_OK)
+        return cli_fail(cmd, "unknown model '%s' (known: paper, rigid)", name);
+    return 0;
+}
+
+int cli_frame(const char *cmd, const char *name, const qs_params *p, qs_frame *out)
+{
+    qs_frame_id id = QS_FRAME_PAPER;
+    if (name != NULL && qs_frame_by_name(name, &id) != QS_OK)
+        return cli_fail(cmd, "unknown frame '%s' (known: paper, betaflight-quadx, px4-quadx)", name);
+    qs_frame_preset(id, p, out);
+    return 0;
+}

@@ -65,6 +65,22 @@ int cli_steps(const char *cmd, const char *what, double duration_s, double dt_s,
 int cli_load_params(const char *cmd, const char *preset, const char *file, bool strict,
                     qs_params *out);
 
+/*
+ * Apply --ic "name=value,..." (names of qs_model_ic_name) to ic[QS_IC_COUNT]; set[] marks
+ * what was given (a name twice is an error). Returns 0 or the exit code of the error line.
+ */
+int cli_apply_ic(const char *cmd, const char *spec, qs_model_id id, qs_scalar *ic,
+                 bool set[QS_IC_COUNT]);
+
+/* Exactly four comma-separated finite numbers of option opt. 0 or the exit code. */
+int cli_four_values(const char *cmd, const char *opt, const char *s, double v[4]);
+
+/* Model of --model NAME. 0 or the exit code of the error line. */
+int cli_model(const char *cmd, const char *name, qs_model_id *out);
+
+/* Rotor table of --frame NAME (NULL: paper) for parameters p. 0 or the exit code. */
+int cli_frame(const char *cmd, const char *name, const qs_params *p, qs_frame *out);
+
 /* Is this the help option? */
 bool cli_is_help(const char *arg);
 
@@ -73,6 +89,7 @@ int cmd_run(int argc, char **argv);
 int cmd_params(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_fig2(int argc, char **argv);
+int cmd_lin(int argc, char **argv);
 
 /*
  * The plain-C reference integration for the benchmark (tools/quadsim/baseline.c): steps

@@ -76,63 +76,6 @@ static int parse_args(int argc, char **argv, run_args *a, bool *help_out)
     return cli_parse_options(CMD, argc, argv, opts, sizeof opts / sizeof opts[0], help, help_out);
 }
 
-/* Apply --ic "name=value,..." to the initial conditions of model id. */
-static int apply_ic(const char *spec, qs_model_id id, qs_scalar *x, bool set[QS_IC_COUNT])
-{
-    const size_t n = QS_IC_COUNT;
-    const char *p = spec;
-    for (;;) {
-        const char *comma = strchr(p, ',');
-        size_t len = comma ? (size_t)(comma - p) : strlen(p);
-        char item[160];
-        if (len >= sizeof item)
-            return cli_fail(CMD, "--ic: item too long");
-        memcpy(item, p, len);
-        item[len] = '\0';
-        char *eq = strchr(item, '=');
-        if (eq == NULL)
-            return cli_fail(CMD, "--ic: '%s' is not NAME=VALUE", item);
-        *eq = '\0';
-        size_t k = 0;
-        while (k < n && strcmp(qs_model_ic_name(id, k), item) != 0)
-            k++;
-        if (k == n) {
-            char names[512] = "";
-            for (size_t j = 0; j < n; j++) {
-                strncat(names, j ? " " : "", sizeof names - strlen(names) - 1);
-                strncat(names, qs_model_ic_name(id, j), sizeof names - strlen(names) - 1);
-            }
-            return cli_fail(CMD, "--ic: unknown state '%s' (model %s has: %s)", item,
-                            qs_model_names[id], names);
-        }
-        if (set[k])
-            return cli_fail(CMD, "--ic: state '%s' given twice", item);
-        qs_scalar v;
-        if (posix_parse_scalar(eq + 1, &v) != 0)
-            return cli_fail(CMD, "--ic: '%s' is not a finite number (state '%s')", eq + 1, item);
-        if (k >= QS_IC_ROTOR1 && v < 0)
-            return cli_fail(CMD, "--ic: rotor speed %s must be >= 0", item);
-        x[k] = v;
-        set[k] = true;
-        if (comma == NULL)
-            break;
-        p = comma + 1;
-    }
-    return 0;
-}
-
-/* Four values of a list option, with the count checked. */
-static int four_values(const char *opt, const char *s, double v[4])
-{
-    char bad[128];
-    int n = cli_parse_list(s, v, 4, bad, sizeof bad);
-    if (n < 0)
-        return cli_fail(CMD, "%s: '%s' is not a finite number", opt, bad);
-    if (n != 4)
-        return cli_fail(CMD, "%s: expected 4 comma-separated values, got %d", opt, n);
-    return 0;
-}
-
 /* Lines on stderr for anything an ESC had to clamp, reject or ignore: nothing silent. */
 static void report_esc(const hal_loop *loop)
 {
@@ -200,8 +143,8 @@ int cmd_run(int argc, char **argv)
         return list_scenarios();
 
     qs_model_id model = a.scenario != NULL ? QS_MODEL_RIGID : QS_MODEL_PAPER;
-    if (a.model != NULL && qs_model_by_name(a.model, &model) != QS_OK)
-        return cli_fail(CMD, "unknown model '%s' (known: paper, rigid)", a.model);
+    if (a.model != NULL && (rc = cli_model(CMD, a.model, &model)) != 0)
+        return rc;
     const bool rigid = model == QS_MODEL_RIGID;
     if (a.scenario != NULL && !rigid)
         return cli_fail(CMD, "--scenario needs --model rigid (the scenarios start on the ground)");
@@ -216,12 +159,9 @@ int cmd_run(int argc, char **argv)
     rc = cli_load_params(CMD, a.preset, a.params, a.strict, &p);
     if (rc != 0)
         return rc;
-    qs_frame_id frame_id = QS_FRAME_PAPER;
-    if (a.frame != NULL && qs_frame_by_name(a.frame, &frame_id) != QS_OK)
-        return cli_fail(CMD, "unknown frame '%s' (known: paper, betaflight-quadx, px4-quadx)",
-                        a.frame);
     qs_frame frame;
-    qs_frame_preset(frame_id, &p, &frame);
+    if ((rc = cli_frame(CMD, a.frame, &p, &frame)) != 0)
+        return rc;
 
     const int drives = (a.omega != NULL) + (a.esc != NULL || a.cmd != NULL) + (a.script != NULL) +
                        (a.scenario != NULL);
@@ -280,7 +220,7 @@ int cmd_run(int argc, char **argv)
 
     qs_scalar ic[QS_IC_COUNT] = { 0 };
     bool set[QS_IC_COUNT] = { false };
-    if (a.ic != NULL && (rc = apply_ic(a.ic, model, ic, set)) != 0)
+    if (a.ic != NULL && (rc = cli_apply_ic(CMD, a.ic, model, ic, set)) != 0)
         return rc;
 
     qs_scalar omega_cmd[QS_ROTOR_COUNT] = { 0 };
@@ -291,7 +231,7 @@ int cmd_run(int argc, char **argv)
     memset(inputs, 0, sizeof inputs);
     double vals[4];
     if (a.omega != NULL) {
-        if ((rc = four_values("--omega", a.omega, vals)) != 0)
+        if ((rc = cli_four_values(CMD, "--omega", a.omega, vals)) != 0)
             return rc;
         for (int i = 0; i < QS_ROTOR_COUNT; i++) {
             if (vals[i] < 0)
@@ -310,7 +250,7 @@ int cmd_run(int argc, char **argv)
             return cli_fail(CMD, "unknown ESC protocol '%s' (known: pwm oneshot125 oneshot42 "
                                  "multishot dshot150 dshot300 dshot600 dshot1200)",
                             a.esc);
-        if ((rc = four_values("--cmd", a.cmd, vals)) != 0)
+        if ((rc = cli_four_values(CMD, "--cmd", a.cmd, vals)) != 0)
             return rc;
         const bool pulse = hal_esc_protocol_is_pulse(proto);
         for (int i = 0; i < QS_ROTOR_COUNT; i++) {

@@ -14,6 +14,7 @@ static const char usage[] =
     "commands:\n"
     "  run      simulate and write the state as CSV\n"
     "  params   print a parameter set in the file format, with derived figures\n"
+    "  lin      linearise about an operating point: A, B, eigenvalues, stability\n"
     "  fig2     the paper's Figure-2 perturbation cases on the nonlinear model\n"
     "  bench    nanoseconds per RK4 step (median of repeats)\n"
     "\n"
@@ -41,6 +42,8 @@ int main(int argc, char **argv)
         return cmd_params(argc - 1, argv + 1);
     if (strcmp(cmd, "bench") == 0)
         return cmd_bench(argc - 1, argv + 1);
+    if (strcmp(cmd, "lin") == 0)
+        return cmd_lin(argc - 1, argv + 1);
     if (strcmp(cmd, "fig2") == 0)
         return cmd_fig2(argc - 1, argv + 1);
     if (cmd[0] == '-')

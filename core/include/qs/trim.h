@@ -32,7 +32,7 @@ typedef struct qs_trim {
 
 /*
  * Hover trim of vehicle v (initialised, either model; its state is not used or changed) with
- * the parameters p it was initialised with (for omega_max_rad_s). eps is QS_SCALAR_EPSILON:
+ * the parameters p it was initialised with (M, g, the inertias and omega_max_rad_s). eps is QS_SCALAR_EPSILON:
  * the check allows the round-off of the model's sums, 64 times the unit round-off of the
  * largest term cancelled.
  *
