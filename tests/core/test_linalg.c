@@ -982,11 +982,11 @@ static void test_errors(void)
     QS_CHECK_INT(qs_eig(4, &a[0][0], NM, true, NULL, im), QS_ERR_ARG);
     QS_CHECK_INT(qs_mat_rank(0, 4, &a[0][0], NM, 0, &r, NULL), QS_ERR_ARG);
     QS_CHECK_INT(qs_mat_rank(18, 4, &a[0][0], NM, 0, &r, NULL), QS_ERR_ARG);
-    QS_CHECK_INT(qs_mat_rank(4, 69, &a[0][0], 69, 0, &r, NULL), QS_ERR_ARG);
+    QS_CHECK_INT(qs_mat_rank(4, QS_MAT_MAX_COLS + 1, &a[0][0], QS_MAT_MAX_COLS + 1, 0, &r, NULL), QS_ERR_ARG);
     QS_CHECK_INT(qs_mat_rank(4, 4, &a[0][0], NM, 1.0, &r, NULL), QS_ERR_ARG);
     QS_CHECK_INT(qs_mat_rank(4, 4, &a[0][0], NM, (double)NAN, &r, NULL), QS_ERR_NONFINITE);
     QS_CHECK_INT(qs_mat_rank(4, 4, &a[0][0], NM, 0, NULL, NULL), QS_ERR_ARG);
-    QS_CHECK_INT(qs_mat_ctrb_rank(4, 5, &a[0][0], NM, &a[0][0], NM, 0, &r), QS_ERR_ARG);
+    QS_CHECK_INT(qs_mat_ctrb_rank(4, QS_CTRB_MAX_INPUTS + 1, &a[0][0], NM, &a[0][0], NM, 0, &r), QS_ERR_ARG);
     QS_CHECK_INT(qs_mat_ctrb_rank(4, 0, &a[0][0], NM, &a[0][0], NM, 0, &r), QS_ERR_ARG);
     QS_CHECK_INT(qs_mat_ctrb_rank(18, 1, &a[0][0], NM, &a[0][0], NM, 0, &r), QS_ERR_ARG);
     QS_CHECK_INT(qs_eig_structure(4, &a[0][0], NM, 0, NULL, &ng, NULL, NULL), QS_ERR_ARG);

@@ -6,8 +6,8 @@
  * Always double, whatever qs_scalar is: these are off-line analyses of a linearisation,
  * not flight code, and float would leave ~3 digits after the k-th roots below.
  * Allocation-free: every work array is a fixed-size local of at most
- * QS_MAT_MAX x QS_MAT_MAX_COLS doubles (qs_mat_rank: 9.2 kB of stack; qs_mat_ctrb_rank,
- * the deepest: about 21 kB). No global state, so every routine is reentrant.
+ * QS_MAT_MAX x QS_MAT_MAX_COLS doubles (qs_mat_rank: 11.6 kB of stack; qs_mat_ctrb_rank,
+ * the deepest: about 24 kB). No global state, so every routine is reentrant.
  *
  * Storage: a matrix is a flat row-major array with a leading dimension, element (i, j) at
  * a[i * lda + j], lda >= number of columns. A `double m[QS_MAT_MAX][QS_MAT_MAX]` is passed
