@@ -34,8 +34,25 @@ set(QS_TEST_ARGS $<TARGET_FILE:quadsim>)
 qs_add_test(test_cli tools/test_cli.c qs_posix)
 qs_add_test(test_run_accuracy tools/test_run_accuracy.c qs_posix)
 qs_add_test(test_cli_rigid tools/test_cli_rigid.c qs_posix)
-set_tests_properties(test_cli test_run_accuracy test_cli_rigid PROPERTIES
+qs_add_test(test_cli_lin tools/test_cli_lin.c qs_posix)
+set_tests_properties(test_cli test_run_accuracy test_cli_rigid test_cli_lin PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
+# Figure 2: every claim of the paper, per case and model, as its own test, plus bad input.
+add_executable(test_fig2 tools/test_fig2.c)
+target_include_directories(test_fig2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_fig2 PRIVATE qs_flags m)
+target_compile_definitions(test_fig2 PRIVATE _POSIX_C_SOURCE=200809L)
+target_compile_options(test_fig2 PRIVATE -Wno-format-truncation)
+foreach(c a b c d e f)
+  foreach(m linear paper)
+    add_test(NAME test_fig2_${c}_${m} COMMAND test_fig2 $<TARGET_FILE:quadsim> ${c} ${m})
+    list(APPEND QS_FIG2_TESTS test_fig2_${c}_${m})
+  endforeach()
+endforeach()
+add_test(NAME test_fig2_rigid COMMAND test_fig2 $<TARGET_FILE:quadsim> all rigid)
+add_test(NAME test_fig2_bad_input COMMAND test_fig2 $<TARGET_FILE:quadsim> bad-input)
+set_tests_properties(${QS_FIG2_TESTS} test_fig2_rigid test_fig2_bad_input PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 300 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
 unset(QS_TEST_ARGS)
 # Library hygiene: no allocator, stdio or clock symbols in what goes on a target.
 add_test(NAME test_symbols

@@ -1033,6 +1033,205 @@ static void test_scaling(void)
     }
 }
 
+/* ----------------------------------------------------------------- expm --- */
+
+/* Worst errors of qs_mat_expm per check, printed at the end. */
+static double expm_err_rot, expm_err_diag, expm_err_jordan, expm_err_inverse, expm_err_semi,
+    expm_err_hover;
+
+/* out = exp(t a) (n x n in mat storage), expecting QS_OK. */
+static void expm_of(int n, mat a, double t, mat out)
+{
+    QS_CHECK_INT(qs_mat_expm((size_t)n, &a[0][0], NM, t, &out[0][0], NM), QS_OK);
+}
+
+/* exp of the rotation generator [[0, -w], [w, 0]] t is the rotation by w t (a closed form
+   of the series); large w t exercises the squarings on a normal matrix. */
+static void test_expm_rotation(void)
+{
+    static mat a, e;
+    static const double wt[][2] = { { 1, 0.1 }, { 1, 1 }, { 2, 0.75 }, { 1, 3 }, { 10, 5 },
+                                    { -3, 7 }, { 1, 50 } };
+    for (size_t c = 0; c < sizeof wt / sizeof wt[0]; c++) {
+        const double w = wt[c][0], t = wt[c][1];
+        zero(a);
+        a[0][1] = -w;
+        a[1][0] = w;
+        expm_of(2, a, t, e);
+        const double ex[2][2] = { { cos(w * t), -sin(w * t) }, { sin(w * t), cos(w * t) } };
+        double err = 0;
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++)
+                err = fmax(err, fabs(e[i][j] - ex[i][j]));
+        if (err > 1e-14)
+            fprintf(stderr, "expm rotation w t = %g: error %.2e\n", w * t, err);
+        QS_CHECK(err <= 1e-14);
+        expm_err_rot = fmax(expm_err_rot, err);
+    }
+}
+
+/* exp of a diagonal matrix is the diagonal of exp(d_i t), off-diagonal exactly 0. */
+static void test_expm_diagonal(void)
+{
+    static mat a, e;
+    static const double d[6] = { -3, -1, 0, 0.5, 2, -0.25 };
+    static const double ts[3] = { 0.3, 1.5, -2 };
+    for (int c = 0; c < 3; c++) {
+        zero(a);
+        for (int i = 0; i < 6; i++)
+            a[i][i] = d[i];
+        expm_of(6, a, ts[c], e);
+        bool offdiag_zero = true;
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++) {
+                if (i == j) {
+                    const double x = exp(d[i] * ts[c]);
+                    expm_err_diag = fmax(expm_err_diag, fabs(e[i][i] - x) / x);
+                    QS_CHECK_REL(e[i][i], x, 1e-14);
+                } else {
+                    offdiag_zero = offdiag_zero && e[i][j] == 0.0;
+                }
+            }
+        QS_CHECK(offdiag_zero); /* products of diagonal matrices stay diagonal */
+    }
+}
+
+/* exp(J_4(0) t): the series stops after t^3 (nilpotent), upper triangular Toeplitz with
+   1, t, t^2/2, t^3/6 on its diagonals. */
+static void test_expm_jordan(void)
+{
+    static mat a, e;
+    static const double ts[4] = { 0.25, 1, 3, -7.5 };
+    for (int c = 0; c < 4; c++) {
+        const double t = ts[c];
+        zero(a);
+        put_jordan(a, 0, 4, 0.0);
+        expm_of(4, a, t, e);
+        const double coef[4] = { 1, t, t * t / 2, t * t * t / 6 };
+        bool lower_zero = true;
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) {
+                if (j >= i) {
+                    const double x = coef[j - i];
+                    expm_err_jordan = fmax(expm_err_jordan, fabs(e[i][j] - x) / fabs(x));
+                    QS_CHECK_REL(e[i][j], x, 1e-15);
+                } else {
+                    lower_zero = lower_zero && e[i][j] == 0.0;
+                }
+            }
+        QS_CHECK(lower_zero);
+    }
+}
+
+/* The paper model's hover A (nilpotent, index 4): exp(A t) is the Figure 2 free response,
+   e.g. y from theta: g t^2 / 2, y from dtheta: g t^3 / 6, vy from dtheta: g t. */
+static void test_expm_hover(void)
+{
+    static mat a, e;
+    hover_a(a);
+    const double t = 2;
+    expm_of(NS, a, t, e);
+    const double want[][3] = {
+        { SY, STH, G * t * t / 2 },     { SY, SDTH, G * t * t * t / 6 },
+        { SVY, SDTH, G * t },           { SVY, STH, G * t },
+        { SY, SVY, t },                 { SX, SVX, t },
+        { SPHI, SDPHI, t },             { SPSI, SDPSI, t },
+        { STH, SDTH, t },               { SZ, SVZ, t },
+    };
+    double err = 0;
+    int nz = 0;
+    for (size_t c = 0; c < sizeof want / sizeof want[0]; c++) {
+        const int i = (int)want[c][0], j = (int)want[c][1];
+        err = fmax(err, fabs(e[i][j] - want[c][2]) / want[c][2]);
+    }
+    /* the diagonal is 1, and the rest are exactly 0 (10 listed + 12 diagonal non-zeros) */
+    for (int i = 0; i < NS; i++) {
+        err = fmax(err, fabs(e[i][i] - 1));
+        for (int j = 0; j < NS; j++)
+            nz += e[i][j] != 0;
+    }
+    QS_CHECK(err <= 1e-15);
+    QS_CHECK_INT(nz, 22);
+    expm_err_hover = err;
+}
+
+/* A deterministic pseudo-random 12 x 12: exp(A t) exp(-A t) = I, and the semigroup
+   exp(A (s + t)) = exp(A s) exp(A t) (both exact identities of the exponential). */
+static void test_expm_identities(void)
+{
+    static mat a, ep, em, prod, es, et, est;
+    const int n = 12;
+    uint64_t seed = 4242;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            a[i][j] = lcg(&seed);
+    static const double ts[3] = { 0.1, 0.7, 1.0 };
+    for (int c = 0; c < 3; c++) {
+        expm_of(n, a, ts[c], ep);
+        expm_of(n, a, -ts[c], em);
+        mul(n, ep, em, prod);
+        double err = 0;
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++)
+                err = fmax(err, fabs(prod[i][j] - (i == j ? 1.0 : 0.0)));
+        QS_CHECK(err <= 1e-12);
+        expm_err_inverse = fmax(expm_err_inverse, err);
+    }
+    static const double st[3][2] = { { 0.3, 0.4 }, { 0.5, 0.5 }, { 1.2, -0.45 } };
+    for (int c = 0; c < 3; c++) {
+        expm_of(n, a, st[c][0], es);
+        expm_of(n, a, st[c][1], et);
+        expm_of(n, a, st[c][0] + st[c][1], est);
+        mul(n, es, et, prod);
+        double err = 0, scale = 0;
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                err = fmax(err, fabs(prod[i][j] - est[i][j]));
+                scale = fmax(scale, fabs(est[i][j]));
+            }
+        QS_CHECK(err <= 1e-12 * scale); /* relative to the size of the result */
+        expm_err_semi = fmax(expm_err_semi, err / scale);
+    }
+    /* t = 0: exactly I */
+    expm_of(n, a, 0, ep);
+    bool ident = true;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            ident = ident && ep[i][j] == (i == j ? 1.0 : 0.0) && !signbit(ep[i][j]);
+    QS_CHECK(ident);
+}
+
+/* Bad arguments as documented; out is not written on error. */
+static void test_expm_errors(void)
+{
+    static mat a, out;
+    eye(4, a);
+    out[0][0] = 42;
+    QS_CHECK_INT(qs_mat_expm(0, &a[0][0], NM, 1, &out[0][0], NM), QS_ERR_ARG);
+    QS_CHECK_INT(qs_mat_expm(QS_MAT_MAX + 1, &a[0][0], QS_MAT_MAX + 1, 1, &out[0][0],
+                             QS_MAT_MAX + 1),
+                 QS_ERR_ARG);
+    QS_CHECK_INT(qs_mat_expm(4, NULL, NM, 1, &out[0][0], NM), QS_ERR_ARG);
+    QS_CHECK_INT(qs_mat_expm(4, &a[0][0], NM, 1, NULL, NM), QS_ERR_ARG);
+    QS_CHECK_INT(qs_mat_expm(4, &a[0][0], 3, 1, &out[0][0], NM), QS_ERR_ARG);
+    QS_CHECK_INT(qs_mat_expm(4, &a[0][0], NM, 1, &out[0][0], 3), QS_ERR_ARG);
+    QS_CHECK_INT(qs_mat_expm(4, &a[0][0], NM, (double)NAN, &out[0][0], NM), QS_ERR_NONFINITE);
+    QS_CHECK_INT(qs_mat_expm(4, &a[0][0], NM, (double)INFINITY, &out[0][0], NM),
+                 QS_ERR_NONFINITE);
+    a[1][2] = (double)NAN;
+    QS_CHECK_INT(qs_mat_expm(4, &a[0][0], NM, 1, &out[0][0], NM), QS_ERR_NONFINITE);
+    /* a result that overflows: exp(1000) */
+    eye(1, a);
+    a[0][0] = 1000;
+    QS_CHECK_INT(qs_mat_expm(1, &a[0][0], NM, 1, &out[0][0], NM), QS_ERR_NONFINITE);
+    QS_CHECK(out[0][0] == 42);
+    /* the largest size works (identity: exp(I t) = e^t I) */
+    eye(NM, a);
+    QS_CHECK_INT(qs_mat_expm(NM, &a[0][0], NM, 1, &out[0][0], NM), QS_OK);
+    QS_CHECK_REL(out[NM - 1][NM - 1], exp(1.0), 1e-14);
+    QS_CHECK(out[0][NM - 1] == 0.0);
+}
+
 int main(void)
 {
     test_diagonal();
@@ -1054,6 +1253,16 @@ int main(void)
     test_ctrb();
     test_errors();
     test_scaling();
+    test_expm_rotation();
+    test_expm_diagonal();
+    test_expm_jordan();
+    test_expm_hover();
+    test_expm_identities();
+    test_expm_errors();
+    printf("qs_mat_expm max error: rotation %.2e (abs), diagonal %.2e (rel), J_4(0) %.2e (rel), "
+           "hover A %.2e (rel), exp(At) exp(-At) - I %.2e, semigroup %.2e (rel)\n",
+           expm_err_rot, expm_err_diag, expm_err_jordan, expm_err_hover, expm_err_inverse,
+           expm_err_semi);
     for (int f = 0; f < F_COUNT; f++)
         printf("max relative eigenvalue error, %-23s %.2e\n", family_name[f], family_err[f]);
     return qs_test_finish("test_linalg");

@@ -1,0 +1,3 @@
+/* Placeholder: being written (issue 4). */
+#include "qs_test.h"
+int main(void) { return QS_TEST_SKIP; }
