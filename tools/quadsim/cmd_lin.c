@@ -248,9 +248,16 @@ int cmd_lin(int argc, char **argv)
     if (err != QS_OK)
         return cli_fail_runtime(CMD, "linearisation failed: %s", qs_strerror(err));
 
-    /* The numeric Jacobian's round-off sets the tolerance of everything computed from it. */
+    /* The numeric Jacobian's round-off (~eps^(2/3) of the entries: 4e-11 double, 2e-5
+       float) sets the tolerances of what is computed from it. The eigenvalue grouping takes
+       a generous 1e-7 / 1e-3 (it only merges what the ranks confirm). The controllability
+       rank needs a tighter one: the yaw direction, reached through d = 0.024 b, sits ~1e-4
+       below roll and pitch in [B AB ...], while the Jacobians' structural zeros stay below
+       1e-6 (measured, float: every rtol in 1e-6..1e-4 gives the paper 10 and the rigid body
+       12), so 1e-5 in float; 1e-7 in double. */
     const double a_norm = max_abs(&lin.a[0][0], QS_LIN_NX * QS_LIN_NX);
     const double rtol = analytic ? 0 : (QS_SCALAR_FLOAT ? 1e-3 : 1e-7);
+    const double ctrb_rtol = analytic ? 0 : (QS_SCALAR_FLOAT ? 1e-5 : 1e-7);
     qs_eig_group groups[QS_LIN_NX];
     size_t ng;
     double re[QS_LIN_NX], im[QS_LIN_NX];
@@ -258,7 +265,7 @@ int cmd_lin(int argc, char **argv)
     size_t rank = 0;
     if (err == QS_OK)
         err = qs_mat_ctrb_rank(QS_LIN_NX, lin.nu, &lin.a[0][0], QS_LIN_NX, &lin.b[0][0],
-                               QS_LIN_NU_MAX, rtol, &rank);
+                               QS_LIN_NU_MAX, ctrb_rtol, &rank);
     if (err != QS_OK)
         return cli_fail_runtime(CMD, "eigenvalue or rank computation failed: %s", qs_strerror(err));
     const double zero_tol = fmax(1e-12, 10 * (rtol > 0 ? rtol : 1e-13)) * fmax(a_norm, 1.0);
