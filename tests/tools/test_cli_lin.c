@@ -270,6 +270,20 @@ static size_t parse_eig_table(const char *out, eig_row rows[NX])
     return n;
 }
 
+/* The eigenvalue table has one group, lambda = 0, with these multiplicities and chain. */
+static void check_single_zero_group(const char *out, size_t alg, size_t geom, size_t chain)
+{
+    eig_row rows[NX];
+    const size_t ng = parse_eig_table(out, rows);
+    QS_CHECK_INT(ng, 1);
+    if (ng == 1) {
+        QS_CHECK_STREQ(rows[0].lambda, "0");
+        QS_CHECK_INT(rows[0].alg, alg);
+        QS_CHECK_INT(rows[0].geom, geom);
+        QS_CHECK_INT(rows[0].chain, chain);
+    }
+}
+
 /* The number after prefix on the line that starts with it (NAN if none). */
 static double number_after(const char *out, const char *line_prefix, const char *marker)
 {
@@ -536,15 +550,7 @@ static void test_text_hover(void)
     QS_CHECK(da >= 0 && da < tol(1e-6, 1e-2));
     QS_CHECK(db >= 0 && db < tol(1e-6, 1e-2));
 
-    eig_row rows[NX];
-    const size_t ng = parse_eig_table(r.out, rows);
-    QS_CHECK_INT(ng, 1);
-    if (ng == 1) {
-        QS_CHECK_STREQ(rows[0].lambda, "0");
-        QS_CHECK_INT(rows[0].alg, 12);
-        QS_CHECK_INT(rows[0].geom, 5);
-        QS_CHECK_INT(rows[0].chain, 4);
-    }
+    check_single_zero_group(r.out, 12, 5, 4);
     check_one_line(r.out, "stability: ");
     check_one_line(r.out, "stability: unstable: polynomial growth of order 3");
     check_whole_line(r.out, "controllability: rank 10 of 12 (not controllable)");
@@ -588,15 +594,7 @@ static void test_rigid_hover(void)
                      "quadsim lin: rigid model, paper-table1, frame paper, numeric Jacobians");
     QS_CHECK(find_line(r.out, "check: ") == NULL); /* the check is the analytic run's */
     check_one_line(r.out, "equilibrium: yes");
-    eig_row rows[NX];
-    const size_t ng = parse_eig_table(r.out, rows);
-    QS_CHECK_INT(ng, 1);
-    if (ng == 1) {
-        QS_CHECK_STREQ(rows[0].lambda, "0");
-        QS_CHECK_INT(rows[0].alg, 12);
-        QS_CHECK_INT(rows[0].geom, 4);
-        QS_CHECK_INT(rows[0].chain, 4);
-    }
+    check_single_zero_group(r.out, 12, 4, 4);
     check_one_line(r.out, "stability: unstable: polynomial growth of order 3");
     check_whole_line(r.out, "controllability: rank 12 of 12 (controllable)");
     result_free(&r);
