@@ -282,3 +282,23 @@ int cli_frame(const char *cmd, const char *name, const qs_params *p, qs_frame *o
     qs_frame_preset(id, p, out);
     return 0;
 }
+
+int cli_omega_values(const char *cmd, const char *s, const qs_params *p,
+                     qs_scalar omega_rad_s[QS_ROTOR_COUNT])
+{
+    double vals[4];
+    int rc = cli_four_values(cmd, "--omega", s, vals);
+    if (rc != 0)
+        return rc;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        if (vals[i] < 0)
+            return cli_fail(cmd, "--omega: rotor speeds must be >= 0 (got %.17g)", vals[i]);
+        if (vals[i] > (double)p->omega_max_rad_s)
+            return cli_fail(cmd, "--omega: %.17g rad/s is above omega_max_rad_s %.17g of the "
+                                 "parameter set",
+                            vals[i], (double)p->omega_max_rad_s);
+    }
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        omega_rad_s[i] = (qs_scalar)vals[i];
+    return 0;
+}

@@ -75,6 +75,10 @@ int cli_apply_ic(const char *cmd, const char *spec, qs_model_id id, qs_scalar *i
 /* Exactly four comma-separated finite numbers of option opt. 0 or the exit code. */
 int cli_four_values(const char *cmd, const char *opt, const char *s, double v[4]);
 
+/* --omega W1,W2,W3,W4: four rotor speeds in [0, p->omega_max_rad_s]. 0 or the exit code. */
+int cli_omega_values(const char *cmd, const char *s, const qs_params *p,
+                     qs_scalar omega_rad_s[QS_ROTOR_COUNT]);
+
 /* Model of --model NAME. 0 or the exit code of the error line. */
 int cli_model(const char *cmd, const char *name, qs_model_id *out);
 

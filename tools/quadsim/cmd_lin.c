@@ -226,18 +226,8 @@ int cmd_lin(int argc, char **argv)
         for (int i = 0; i < QS_ROTOR_COUNT; i++)
             ic[QS_IC_ROTOR1 + i] = trim.omega_rad_s[i];
     } else {
-        double vals[4];
-        if ((rc = cli_four_values(CMD, "--omega", a.omega, vals)) != 0)
+        if ((rc = cli_omega_values(CMD, a.omega, &p, &ic[QS_IC_ROTOR1])) != 0)
             return rc;
-        for (int i = 0; i < QS_ROTOR_COUNT; i++) {
-            if (vals[i] < 0)
-                return cli_fail(CMD, "--omega: rotor speeds must be >= 0 (got %.17g)", vals[i]);
-            if (vals[i] > (double)p.omega_max_rad_s)
-                return cli_fail(CMD, "--omega: %.17g rad/s is above omega_max_rad_s %.17g of the "
-                                     "parameter set",
-                                vals[i], (double)p.omega_max_rad_s);
-            ic[QS_IC_ROTOR1 + i] = (qs_scalar)vals[i];
-        }
     }
     qs_vehicle_set_ic(&v, ic);
 

@@ -231,18 +231,11 @@ int cmd_run(int argc, char **argv)
     memset(inputs, 0, sizeof inputs);
     double vals[4];
     if (a.omega != NULL) {
-        if ((rc = cli_four_values(CMD, "--omega", a.omega, vals)) != 0)
+        if ((rc = cli_omega_values(CMD, a.omega, &p, omega_cmd)) != 0)
             return rc;
         for (int i = 0; i < QS_ROTOR_COUNT; i++) {
-            if (vals[i] < 0)
-                return cli_fail(CMD, "--omega: rotor speeds must be >= 0 (got %.17g)", vals[i]);
-            if (vals[i] > (double)p.omega_max_rad_s)
-                return cli_fail(CMD, "--omega: %.17g rad/s is above omega_max_rad_s %.17g of the "
-                                     "parameter set",
-                                vals[i], (double)p.omega_max_rad_s);
             if (set[QS_IC_ROTOR1 + i])
                 return cli_fail(CMD, "--ic omega%d conflicts with --omega (ideal motors)", i + 1);
-            omega_cmd[i] = (qs_scalar)vals[i];
             ic[QS_IC_ROTOR1 + i] = omega_cmd[i];
         }
     } else if (a.esc != NULL) {
