@@ -38,6 +38,10 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(hal)
+# Cortex-M cross builds (platform/cortex-m/arm-none-eabi.cmake, presets cortex-m*).
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "arm")
+  add_subdirectory(platform/cortex-m)
+endif()
 if(QS_BUILD_TOOLS AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(platform/posix)
   add_subdirectory(tools)

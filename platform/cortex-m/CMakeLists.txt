@@ -1,0 +1,82 @@
+# Cortex-M images (cross builds only; see arm-none-eabi.cmake and the presets):
+#   regress-<emulator>.elf   the regression cases under QEMU (semihosting output)
+#   bench-<emulator>.elf     instructions per RK4 step under QEMU -icount shift=0
+#   firmware-<board>.elf     the SysTick loop with a stubbed pulse input, link-only, no
+#                            semihosting (and .bin for st-flash)
+# Emulator: QEMU machine name; board: a real flight-controller-class MCU of the same core.
+if(QS_CM_CPU STREQUAL "cortex-m0plus")
+  set(emulator "")            # QEMU has no M0+ mps2 image
+  set(board stm32g071)
+  set(board_hz 16000000)      # HSI16 after reset
+elseif(QS_CM_CPU STREQUAL "cortex-m3")
+  set(emulator mps2-an385)
+  set(board stm32f103)
+  set(board_hz 8000000)       # HSI after reset
+elseif(QS_CM_CPU STREQUAL "cortex-m4f")
+  set(emulator mps2-an386)
+  set(board stm32f405)
+  set(board_hz 16000000)      # HSI after reset
+elseif(QS_CM_CPU STREQUAL "cortex-m7")
+  set(emulator mps2-an500)
+  set(board stm32h743)
+  set(board_hz 64000000)      # HSI after reset
+endif()
+set(emulator_hz 25000000)     # mps2 FPGA images: 25 MHz system clock (and SysTick)
+set(QS_CM_PRESET "${QS_CM_CPU}" CACHE STRING "Name printed in benchmark lines")
+
+# Stack usage per function (.su) and the call graph with it (.ci), for the footprint tool.
+set(su_flags -fstack-usage -fcallgraph-info=su)
+target_compile_options(qs_core PRIVATE ${su_flags})
+target_compile_options(qs_hal PRIVATE ${su_flags})
+
+add_library(qs_cm STATIC startup.c cm_systick.c cm_loop.c cm_platform.c)
+target_include_directories(qs_cm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(qs_cm PUBLIC qs_hal qs_core PRIVATE qs_flags)
+target_compile_options(qs_cm PRIVATE ${su_flags})
+
+add_library(qs_cm_semihost STATIC semihost.c)
+target_include_directories(qs_cm_semihost PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(qs_cm_semihost PRIVATE qs_flags)
+
+# qs_cm_image(NAME LINKER_SCRIPT_NAME CPU_HZ SOURCES... [LIBS libs...])
+function(qs_cm_image name ld hz)
+  cmake_parse_arguments(A "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${A_UNPARSED_ARGUMENTS})
+  set_target_properties(${name} PROPERTIES SUFFIX .elf)
+  target_compile_definitions(${name} PRIVATE CM_CPU_HZ=${hz}u CM_PRESET="${QS_CM_PRESET}")
+  target_compile_options(${name} PRIVATE ${su_flags})
+  # startup.c's vector table and handlers live in qs_cm; --whole-archive is not needed as
+  # main's image references Reset_Handler through ENTRY and the vector table is KEEP.
+  target_link_libraries(${name} PRIVATE ${A_LIBS} qs_cm qs_hal qs_core qs_flags m)
+  target_link_options(${name} PRIVATE
+    -L${CMAKE_CURRENT_SOURCE_DIR}/boards -T${CMAKE_CURRENT_SOURCE_DIR}/boards/${ld}.ld
+    -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map -Wl,--undefined=Reset_Handler
+    -Wl,--print-memory-usage)
+  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/boards/${ld}.ld ${CMAKE_CURRENT_SOURCE_DIR}/boards/common.ld)
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${name}> $<TARGET_FILE_DIR:${name}>/${name}.bin
+    COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${name}>
+    VERBATIM)
+endfunction()
+
+if(emulator)
+  qs_cm_image(regress-${emulator} ${emulator} ${emulator_hz}
+    regress_main.c ${PROJECT_SOURCE_DIR}/tests/regress/regress_cases.c LIBS qs_cm_semihost)
+  target_include_directories(regress-${emulator} PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress)
+  qs_cm_image(bench-${emulator} ${emulator} ${emulator_hz} bench_main.c LIBS qs_cm_semihost)
+endif()
+qs_cm_image(firmware-${board} ${board} ${board_hz} board_main.c)
+
+# What the host tests and tools read back: which images this tree has.
+file(WRITE ${CMAKE_BINARY_DIR}/cortex-m.txt
+  "cpu=${QS_CM_CPU}\nscalar=${QS_SCALAR}\nemulator=${emulator}\nboard=${board}\n")
+
+# Footprint and stack of core+hal in the board image, checked against the budgets.
+add_custom_target(footprint
+  COMMAND ${CMAKE_COMMAND} -DMAP=$<TARGET_FILE_DIR:firmware-${board}>/firmware-${board}.map
+          -DELF=$<TARGET_FILE:firmware-${board}> -DOBJDUMP=${CMAKE_OBJDUMP} -DNM=${CMAKE_NM}
+          -DCI_DIRS=${CMAKE_BINARY_DIR} -DTARGET=${QS_CM_CPU}/${board}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/footprint.cmake
+  DEPENDS firmware-${board}
+  VERBATIM)

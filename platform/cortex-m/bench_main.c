@@ -1,0 +1,164 @@
+/*
+ * Emulator image: instructions per RK4 step, measured under QEMU -icount shift=0 (one
+ * instruction per virtual nanosecond) by reading SysTick around a run of steps. The mps2
+ * boards clock SysTick at 25 MHz, i.e. 40 instructions per tick; a calibration loop of
+ * known length checks that first (and the image fails if it does not hold). A benchmark:
+ * it prints, the budgets are checked by the host (tests/platform/cortex-m).
+ *
+ * Output lines:
+ *   calibration loop_instructions <n> systick_ticks <t> instructions_per_tick <x.xx>
+ *   instructions_per_step <preset> <case> <scalar> <N>
+ * with N rounded to the nearest instruction. Cases: paper / rigid, ideal motors at
+ * unequal constant speeds (as quadsim run --omega; rigid with the ground on, airborne),
+ * tilted and rotating; paper-lag / rigid-lag, motor lag busy (commands change every 50
+ * steps, as quadsim bench).
+ */
+#include <stdint.h>
+
+#include "cm_systick.h"
+#include "qs/params.h"
+#include "qs/vehicle.h"
+#include "cm_startup.h"
+#include "semihost.h"
+
+#ifndef CM_PRESET
+#error "CM_PRESET: the preset name"
+#endif
+
+#define INSTR_PER_TICK 40u /* 1 GHz instruction clock (icount shift=0) / 25 MHz SysTick */
+#define CAL_ITER 1000000u
+#define STEPS 2000u
+
+static qs_vehicle v;
+static char buf[160];
+
+void cm_fault(void)
+{
+    cm_semihost_write0("# fault: unhandled exception\n");
+    cm_semihost_exit(0);
+}
+
+static char *put_str(char *p, const char *s)
+{
+    while (*s)
+        *p++ = *s++;
+    return p;
+}
+
+static char *put_u32(char *p, uint32_t x)
+{
+    char tmp[10];
+    int n = 0;
+    do {
+        tmp[n++] = (char)('0' + x % 10u);
+        x /= 10u;
+    } while (x != 0);
+    while (n > 0)
+        *p++ = tmp[--n];
+    return p;
+}
+
+/* n iterations of two instructions (subs, bne): 2 n + 1 instructions with the mov. */
+static uint32_t calibrate(void)
+{
+    const uint64_t t0 = cm_systick_cycles();
+    uint32_t n = CAL_ITER;
+    __asm__ volatile("1:\n\tsubs %0, %0, #1\n\tbne 1b" : "+l"(n) : : "cc");
+    const uint64_t t1 = cm_systick_cycles();
+    return (uint32_t)(t1 - t0);
+}
+
+static const qs_scalar omega_a[QS_ROTOR_COUNT] = { 830, 790, 815, 800 };
+static const qs_scalar omega_b[QS_ROTOR_COUNT] = { 790, 830, 800, 815 };
+
+static void start(qs_model_id id)
+{
+    qs_params p;
+    qs_frame frame;
+    (void)qs_params_preset("paper-table1", &p);
+    (void)qs_frame_preset(QS_FRAME_PAPER, &p, &frame);
+    (void)qs_vehicle_init(&v, id, &p, &frame, QS_K(0.001));
+    /* Tilted, rotating, 10 m up, rotors at speed (model's initial-condition order). */
+    qs_scalar ic[QS_IC_COUNT] = { 0 };
+    if (id == QS_MODEL_PAPER) {
+        ic[4] = QS_K(10);    /* z */
+        ic[6] = QS_K(0.2);   /* phi */
+        ic[7] = QS_K(0.3);   /* dphi */
+        ic[8] = QS_K(0.1);   /* theta */
+        ic[11] = QS_K(0.5);  /* dpsi */
+    } else {
+        ic[2] = QS_K(10);    /* z */
+        ic[6] = QS_K(0.2);   /* phi */
+        ic[7] = QS_K(0.1);   /* theta */
+        ic[9] = QS_K(0.3);   /* p */
+        ic[11] = QS_K(0.5);  /* r */
+    }
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        ic[QS_IC_ROTOR1 + i] = omega_a[i];
+    qs_vehicle_set_ic(&v, ic);
+}
+
+/* SysTick ticks for STEPS steps; busy: switch commands every 50 steps (lag never settles). */
+static uint32_t measure(bool busy)
+{
+    const uint64_t t0 = cm_systick_cycles();
+    for (uint32_t k = 0; k < STEPS; k++) {
+        const qs_scalar *cmd = busy && (k / 50u) % 2u ? omega_b : omega_a;
+        qs_vehicle_step(&v, cmd);
+    }
+    return (uint32_t)(cm_systick_cycles() - t0);
+}
+
+static void report(const char *name, uint32_t ticks)
+{
+    const uint32_t per_step = (ticks * INSTR_PER_TICK + STEPS / 2u) / STEPS;
+    char *p = put_str(buf, "instructions_per_step " CM_PRESET " ");
+    p = put_str(p, name);
+    p = put_str(p, " " QS_SCALAR_NAME " ");
+    p = put_u32(p, per_step);
+    p = put_str(p, "\n");
+    *p = '\0';
+    cm_semihost_write0(buf);
+}
+
+int main(void)
+{
+    cm_systick_start(0xFFFFFFu);
+    const uint32_t ticks = calibrate();
+    /* instructions per tick in hundredths */
+    const uint32_t ipt100 = (uint32_t)(((uint64_t)(2u * CAL_ITER + 1u) * 100u + ticks / 2u) / ticks);
+    char *p = put_str(buf, "calibration loop_instructions ");
+    p = put_u32(p, 2u * CAL_ITER + 1u);
+    p = put_str(p, " systick_ticks ");
+    p = put_u32(p, ticks);
+    p = put_str(p, " instructions_per_tick ");
+    p = put_u32(p, ipt100 / 100u);
+    *p++ = '.';
+    *p++ = (char)('0' + ipt100 / 10u % 10u);
+    *p++ = (char)('0' + ipt100 % 10u);
+    p = put_str(p, "\n");
+    *p = '\0';
+    cm_semihost_write0(buf);
+    if (ipt100 < INSTR_PER_TICK * 100u - 10u || ipt100 > INSTR_PER_TICK * 100u + 10u) {
+        cm_semihost_write0("# calibration: SysTick is not 40 instructions per tick here "
+                           "(run with -icount shift=0)\n");
+        cm_semihost_exit(0);
+    }
+    static const struct {
+        const char *name;
+        qs_model_id id;
+        bool busy;
+    } runs[] = {
+        { "paper", QS_MODEL_PAPER, false },
+        { "paper-lag", QS_MODEL_PAPER, true },
+        { "rigid", QS_MODEL_RIGID, false },
+        { "rigid-lag", QS_MODEL_RIGID, true },
+    };
+    for (unsigned i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        start(runs[i].id);
+        (void)measure(runs[i].busy); /* warm-up: same path as the measured run */
+        start(runs[i].id);
+        report(runs[i].name, measure(runs[i].busy));
+    }
+    cm_semihost_exit(1);
+}

@@ -1,0 +1,9 @@
+/* STM32G071xB (Cortex-M0+, no FPU): 128 KiB flash at 0x08000000, 36 KiB SRAM at
+   0x20000000. */
+STACK_SIZE = 0x1000;
+MEMORY
+{
+    FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 128K
+    RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 36K
+}
+INCLUDE common.ld
