@@ -45,3 +45,5 @@ add_test(NAME example_fixed_step_loop COMMAND example_fixed_step_loop)
 add_test(NAME test_readme_example
   COMMAND ${CMAKE_COMMAND} -DEXAMPLE=${PROJECT_SOURCE_DIR}/tools/examples/fixed_step_loop.c
           -DREADME=${PROJECT_SOURCE_DIR}/README.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_example.cmake)
+# platform/cortex-m/: host-side regression runner and the emulated suite
+add_subdirectory(platform/cortex-m)

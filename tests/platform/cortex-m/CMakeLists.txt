@@ -1,0 +1,61 @@
+# platform/cortex-m, from the host: the regression cases compiled for the host, and the
+# emulated suite (label "emulated"): the Cortex-M images built by a fixture, run under
+# qemu-system-arm and compared with the host bit for bit; the instruction-count and
+# footprint budgets (label "cortex-m"). Without arm-none-eabi-gcc or qemu-system-arm these
+# tests are skipped with what to install, unless QS_REQUIRE_EMULATED=1 (CI) makes that a
+# failure. The sanitizer tree skips them (instrumented host code would compare the same
+# bits, only slower; the trees without sanitizers run them).
+add_executable(regress_host regress_host.c ${PROJECT_SOURCE_DIR}/tests/regress/regress_cases.c)
+target_include_directories(regress_host PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress)
+target_link_libraries(regress_host PRIVATE qs_hal qs_core qs_flags m)
+
+qs_add_test(test_regress_format platform/cortex-m/test_regress_format.c qs_hal)
+target_sources(test_regress_format PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress/regress_cases.c)
+target_include_directories(test_regress_format PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress)
+
+set(script ${CMAKE_CURRENT_SOURCE_DIR}/emulated.cmake)
+# The comparison itself must fail on a one-bit difference.
+add_test(NAME emulated_compare_selftest COMMAND ${CMAKE_COMMAND} -DMODE=selftest -P ${script})
+set_tests_properties(emulated_compare_selftest PROPERTIES LABELS "emulated")
+
+if(QS_SANITIZE)
+  return()
+endif()
+
+# Presets whose scalar matches this host tree (QS_SCALAR): double -> M3 (soft float) and M7
+# (FPv5-D16); float -> M4F (FPv4-SP) and the link-only M0+.
+if(QS_SCALAR STREQUAL "float")
+  set(presets cortex-m4f cortex-m0plus)
+else()
+  set(presets cortex-m3 cortex-m7)
+endif()
+set(machine_cortex-m3 mps2-an385)
+set(machine_cortex-m4f mps2-an386)
+set(machine_cortex-m7 mps2-an500)
+# Instruction budgets per RK4 step (the issue's), "case=limit;..."; reported elsewhere.
+set(budget_cortex-m4f "paper=1000;rigid=1200")
+
+foreach(preset ${presets})
+  set(bin ${CMAKE_BINARY_DIR}/cortex-m/${preset})
+  set(common -DPRESET=${preset} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${bin})
+  add_test(NAME cortex-m_build_${preset}
+    COMMAND ${CMAKE_COMMAND} -DMODE=build ${common} -P ${script})
+  set_tests_properties(cortex-m_build_${preset} PROPERTIES FIXTURES_SETUP cm_${preset}
+    LABELS "emulated;cortex-m" SKIP_REGULAR_EXPRESSION "QS_SKIP" TIMEOUT 600)
+  add_test(NAME cortex-m_footprint_${preset}
+    COMMAND ${CMAKE_COMMAND} -DMODE=footprint ${common} -P ${script})
+  set_tests_properties(cortex-m_footprint_${preset} PROPERTIES FIXTURES_REQUIRED cm_${preset}
+    LABELS "emulated;cortex-m" SKIP_REGULAR_EXPRESSION "QS_SKIP" TIMEOUT 120)
+  if(machine_${preset})
+    add_test(NAME emulated_regress_${preset}
+      COMMAND ${CMAKE_COMMAND} -DMODE=regress ${common} -DMACHINE=${machine_${preset}}
+              -DHOST=$<TARGET_FILE:regress_host> -P ${script})
+    set_tests_properties(emulated_regress_${preset} PROPERTIES FIXTURES_REQUIRED cm_${preset}
+      LABELS "emulated;cortex-m" SKIP_REGULAR_EXPRESSION "QS_SKIP" TIMEOUT 300)
+    add_test(NAME emulated_bench_${preset}
+      COMMAND ${CMAKE_COMMAND} -DMODE=bench ${common} -DMACHINE=${machine_${preset}}
+              "-DBUDGET=${budget_${preset}}" -P ${script})
+    set_tests_properties(emulated_bench_${preset} PROPERTIES FIXTURES_REQUIRED cm_${preset}
+      LABELS "emulated;cortex-m" SKIP_REGULAR_EXPRESSION "QS_SKIP" TIMEOUT 300)
+  endif()
+endforeach()
