@@ -9,9 +9,10 @@ add_executable(regress_host regress_host.c ${PROJECT_SOURCE_DIR}/tests/regress/r
 target_include_directories(regress_host PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress)
 target_link_libraries(regress_host PRIVATE qs_hal qs_core qs_flags m)
 
-qs_add_test(test_regress_format platform/cortex-m/test_regress_format.c qs_hal)
+qs_add_test(test_regress_format test_regress_format.c qs_hal)
 target_sources(test_regress_format PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress/regress_cases.c)
-target_include_directories(test_regress_format PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress)
+target_include_directories(test_regress_format PRIVATE ${PROJECT_SOURCE_DIR}/tests
+  ${PROJECT_SOURCE_DIR}/tests/regress)
 
 set(script ${CMAKE_CURRENT_SOURCE_DIR}/emulated.cmake)
 # The comparison itself must fail on a one-bit difference.
