@@ -46,6 +46,18 @@ target_include_directories(qs_cm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qs_cm PUBLIC qs_hal qs_core PRIVATE qs_flags)
 target_compile_options(qs_cm PRIVATE ${su_flags})
 
+# Where double is software (all but the M7's FPv5-D16), the correctly rounded double
+# addition of softfp_f64.c replaces libgcc's (softfp_f64.h: libgcc misrounds some
+# differences). An object library: its objects are always in the link, ahead of libgcc.
+if(NOT QS_CM_CPU STREQUAL "cortex-m7")
+  add_library(qs_cm_softfp OBJECT softfp_f64.c softfp_aeabi.c)
+  target_link_libraries(qs_cm_softfp PRIVATE qs_flags)
+  target_compile_options(qs_cm_softfp PRIVATE ${su_flags})
+  set(softfp qs_cm_softfp)
+else()
+  set(softfp "")
+endif()
+
 add_library(qs_cm_semihost STATIC semihost.c)
 target_include_directories(qs_cm_semihost PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qs_cm_semihost PRIVATE qs_flags)
@@ -59,7 +71,7 @@ function(qs_cm_image name ld hz)
   target_compile_options(${name} PRIVATE ${su_flags})
   # startup.c's vector table and handlers live in qs_cm; --whole-archive is not needed as
   # main's image references Reset_Handler through ENTRY and the vector table is KEEP.
-  target_link_libraries(${name} PRIVATE ${A_LIBS} qs_cm qs_hal qs_core qs_flags m)
+  target_link_libraries(${name} PRIVATE ${A_LIBS} ${softfp} qs_cm qs_hal qs_core qs_flags m)
   target_link_options(${name} PRIVATE
     -L${CMAKE_CURRENT_SOURCE_DIR}/boards -T${CMAKE_CURRENT_SOURCE_DIR}/boards/${ld}.ld
     -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map -Wl,--undefined=Reset_Handler

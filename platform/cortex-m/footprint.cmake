@@ -12,7 +12,8 @@
 # .data's load image; .data and .bss), i.e. what this image really links from core+hal
 # after --gc-sections (the host-only analysis code is not in it). Runtime support that
 # core+hal pull in (libgcc soft-float and integer division, newlib's libm and libc) is
-# printed on its own line. Static RAM of one vehicle: the size of the image's qs_vehicle
+# printed on its own line (with platform/cortex-m/softfp_*.c, which replaces libgcc's
+# double addition in soft-float builds). Static RAM of one vehicle: the size of the image's qs_vehicle
 # (cm_vehicle in board_main.c) from the symbol table; core+hal have no static data.
 #
 # Stack per step: from GCC's -fcallgraph-info=su files (.ci, every function's frame and
@@ -74,7 +75,7 @@ foreach(line IN LISTS lines)
     set(g platform)
   elseif(file MATCHES "libgcc\\.a\\(")
     set(g libgcc)
-  elseif(file MATCHES "lib(c_nano|c|m|nosys)\\.a\\(")
+  elseif(file MATCHES "lib(c_nano|c|m|nosys)\\.a\\(" OR file MATCHES "qs_cm_softfp")
     set(g libc)
   else()
     set(g image)

@@ -14,6 +14,14 @@ target_sources(test_regress_format PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress/r
 target_include_directories(test_regress_format PRIVATE ${PROJECT_SOURCE_DIR}/tests
   ${PROJECT_SOURCE_DIR}/tests/regress)
 
+# The soft-float builds' own double addition (platform/cortex-m/softfp_f64.c) against the
+# host's hardware.
+qs_add_test(test_softfp test_softfp.c)
+target_sources(test_softfp PRIVATE ${PROJECT_SOURCE_DIR}/platform/cortex-m/softfp_f64.c)
+target_include_directories(test_softfp PRIVATE ${PROJECT_SOURCE_DIR}/tests
+  ${PROJECT_SOURCE_DIR}/platform/cortex-m)
+# x87 would round twice; the reference must be SSE2 double (x86-64's default).
+
 set(script ${CMAKE_CURRENT_SOURCE_DIR}/emulated.cmake)
 # The comparison itself must fail on a one-bit difference.
 add_test(NAME emulated_compare_selftest COMMAND ${CMAKE_COMMAND} -DMODE=selftest -P ${script})
