@@ -92,10 +92,6 @@ if(emulator)
 endif()
 qs_cm_image(firmware-${board} ${board} ${board_hz} board_main.c)
 
-# What the host tests and tools read back: which images this tree has.
-file(WRITE ${CMAKE_BINARY_DIR}/cortex-m.txt
-  "cpu=${QS_CM_CPU}\nscalar=${QS_SCALAR}\nemulator=${emulator}\nboard=${board}\n")
-
 # Footprint and stack of core+hal in the board image, against the budgets (16 KiB flash,
 # 1 KiB for one vehicle, 1 KiB stack per step). Enforced on the M4F float build, the
 # flight-controller target the budgets are for; the soft-float and double builds exceed
