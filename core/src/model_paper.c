@@ -77,8 +77,8 @@ void qs_paper_body_deriv(const qs_paper_model *m, const qs_scalar x[QS_PAPER_NX]
 /*
  * sin and cos of a + delta from s0 = sin a, c0 = cos a (the angle addition theorem), for a
  * stage angle a little away from the step's start. For |delta| <= 1/32 the series of sin
- * delta to delta^7 and of cos delta to delta^8 are exact to < 2^-60 relative, so the result
- * is as accurate as qs_sincos (<= 2 ulp) at about half the work; larger steps take the full
+ * delta to delta^7 and of cos delta to delta^8 are exact to < 2^-60 relative (float: to
+ * delta^3 and delta^4, < 2^-26), so the result is as accurate as qs_sincos (<= 2 ulp) at about half the work; larger steps take the full
  * qs_sincos. Evaluating at the exact sum a + delta, unrounded, is (if anything) closer to
  * the RK4 stage value than rounding it first.
  */
@@ -90,6 +90,12 @@ static inline void shifted_sincos(qs_scalar a, qs_scalar s0, qs_scalar c0, qs_sc
         return;
     }
     const qs_scalar z = delta * delta;
+#if QS_SCALAR_FLOAT
+    /* float needs two terms less: for |d| <= 1/32 the first dropped ones, d z^2/120 and
+       z^3/720, are below 8e-9 |d| and 1.3e-12, under float's 6e-8 half-ulp */
+    const qs_scalar sd = delta + delta * z * QS_K(-1.0 / 6.0);
+    const qs_scalar cd_minus_1 = z * (QS_K(-0.5) + z * QS_K(1.0 / 24.0));
+#else
     /* sin d = d (1 - z/6 + z^2/120 - z^3/5040), cos d = 1 - z/2 + z^2/24 - z^3/720 + z^4/40320 */
     const qs_scalar sd =
         delta + delta * z *
@@ -97,6 +103,7 @@ static inline void shifted_sincos(qs_scalar a, qs_scalar s0, qs_scalar c0, qs_sc
     const qs_scalar cd_minus_1 =
         z * (QS_K(-0.5) + z * (QS_K(1.0 / 24.0) +
                                z * (QS_K(-1.0 / 720.0) + z * QS_K(1.0 / 40320.0))));
+#endif
     /* sin(a+d) = s0 + (s0 (cos d - 1) + c0 sin d); cos(a+d) = c0 + (c0 (cos d - 1) - s0 sin d) */
     *s = s0 + (s0 * cd_minus_1 + c0 * sd);
     *c = c0 + (c0 * cd_minus_1 - s0 * sd);
@@ -112,22 +119,68 @@ static inline void stage_trig(const qs_scalar *x0, const paper_trig *t0, qs_scal
 }
 
 /*
- * k = f(xt) at a later stage: xt's tilt angles are x's plus c times the previous stage's
- * rates (k on entry), so their sin/cos are shifted from t0. U and w are recomputed only when
- * the rotors move.
+ * k = f(xt) at a later stage with the rotors moving: xt's tilt angles are x's plus c times
+ * the previous stage's rates (k on entry), so their sin/cos are shifted from t0. Out of
+ * line: the lag path is the rarer one, and one copy keeps a firmware image small.
  */
-static inline void paper_stage(const qs_paper_model *m, const qs_scalar *x, const qs_scalar *xt,
-                               const paper_trig *t0, qs_scalar c, bool steady,
-                               const qs_rotor_input *in, qs_scalar u[4], qs_scalar *w,
-                               qs_scalar *k)
+static __attribute__((noinline)) void paper_stage_lag(const qs_paper_model *m,
+                                                      const qs_scalar *x, const qs_scalar *xt,
+                                                      const paper_trig *t0, qs_scalar c,
+                                                      const qs_rotor_input *in, qs_scalar *k)
 {
     paper_trig t;
     stage_trig(x, t0, c * k[QS_PAPER_PHI], c * k[QS_PAPER_THETA], &t);
-    if (!steady) {
-        qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, w);
-        paper_rotors(xt, in, k);
-    }
-    paper_body(m, xt, u, *w, &t, k);
+    qs_scalar u[4], w;
+    qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, &w);
+    paper_rotors(xt, in, k);
+    paper_body(m, xt, u, w, &t, k);
+}
+
+/* The same with the rotors steady: U and w are the step's. Inlined into the steady step. */
+static QS_ALWAYS_INLINE void paper_stage_steady(const qs_paper_model *m, const qs_scalar *x,
+                                                const qs_scalar *xt, const paper_trig *t0,
+                                                qs_scalar c, const qs_scalar u[4], qs_scalar w,
+                                                qs_scalar *k)
+{
+    paper_trig t;
+    stage_trig(x, t0, c * k[QS_PAPER_PHI], c * k[QS_PAPER_THETA], &t);
+    paper_body(m, xt, u, w, &t, k);
+}
+
+/* The four stages; steady and n are constants at both call sites, so the stage sums unroll. */
+static QS_ALWAYS_INLINE void paper_rk4(const qs_paper_model *m, qs_rk4 *ws, qs_scalar *x,
+                                       const qs_rotor_input *in, bool steady, size_t n)
+{
+    /* Stage values in locals, not ws's buffers: with the steady step inlined and n
+       constant the compiler keeps them in registers instead of storing every k. */
+    qs_scalar acc[QS_PAPER_NX], k[QS_PAPER_NX], xt[QS_PAPER_NX];
+    qs_scalar u[4], w;
+    paper_trig t0;
+    qs_sincos(x[QS_PAPER_PHI], &t0.s_phi, &t0.c_phi);
+    qs_sincos(x[QS_PAPER_THETA], &t0.s_theta, &t0.c_theta);
+
+    /* k1 at x */
+    qs_mixer_apply(&m->mixer, &x[QS_PAPER_OMEGA1], u, &w);
+    paper_body(m, x, u, w, &t0, k);
+    if (!steady)
+        paper_rotors(x, in, k);
+    qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, steady);
+    /* k2 at x + h/2 k1, k3 at x + h/2 k2, k4 at x + h k3 */
+    if (steady)
+        paper_stage_steady(m, x, xt, &t0, ws->half_h_s, u, w, k);
+    else
+        paper_stage_lag(m, x, xt, &t0, ws->half_h_s, in, k);
+    qs_rk4_next(acc, xt, x, k, ws->half_h_s, n, steady);
+    if (steady)
+        paper_stage_steady(m, x, xt, &t0, ws->half_h_s, u, w, k);
+    else
+        paper_stage_lag(m, x, xt, &t0, ws->half_h_s, in, k);
+    qs_rk4_next(acc, xt, x, k, ws->h_s, n, steady);
+    if (steady)
+        paper_stage_steady(m, x, xt, &t0, ws->h_s, u, w, k);
+    else
+        paper_stage_lag(m, x, xt, &t0, ws->h_s, in, k);
+    qs_rk4_last(x, acc, k, ws->sixth_h_s, n, steady);
 }
 
 /*
@@ -145,27 +198,8 @@ void qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
     bool steady = true;
     for (int i = 0; i < QS_ROTOR_COUNT; i++)
         steady = steady && (in.rate_1_s[i] == 0 || x[QS_PAPER_OMEGA1 + i] == in.omega_cmd_rad_s[i]);
-    const size_t n = steady ? QS_PAPER_OMEGA1 : QS_PAPER_NX;
-
-    qs_scalar *const k = ws->k, *const xt = ws->xt;
-    qs_scalar u[4], w;
-    paper_trig t0;
-    qs_sincos(x[QS_PAPER_PHI], &t0.s_phi, &t0.c_phi);
-    qs_sincos(x[QS_PAPER_THETA], &t0.s_theta, &t0.c_theta);
-
-    /* k1 at x */
-    qs_mixer_apply(&m->mixer, &x[QS_PAPER_OMEGA1], u, &w);
-    paper_body(m, x, u, w, &t0, k);
-    if (!steady)
-        paper_rotors(x, &in, k);
-    qs_rk4_first(ws->acc, xt, x, k, ws->half_h_s, n);
-    /* k2 at x + h/2 k1 */
-    paper_stage(m, x, xt, &t0, ws->half_h_s, steady, &in, u, &w, k);
-    qs_rk4_next(ws->acc, xt, x, k, ws->half_h_s, n);
-    /* k3 at x + h/2 k2 */
-    paper_stage(m, x, xt, &t0, ws->half_h_s, steady, &in, u, &w, k);
-    qs_rk4_next(ws->acc, xt, x, k, ws->h_s, n);
-    /* k4 at x + h k3 */
-    paper_stage(m, x, xt, &t0, ws->h_s, steady, &in, u, &w, k);
-    qs_rk4_last(x, ws->acc, k, ws->sixth_h_s, n);
+    if (steady)
+        paper_rk4(m, ws, x, &in, true, QS_PAPER_OMEGA1);
+    else
+        paper_rk4(m, ws, x, &in, false, QS_PAPER_NX);
 }

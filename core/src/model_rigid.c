@@ -181,6 +181,23 @@ static void rigid_extras(const qs_rigid_model *m, const qs_scalar *x, bool conta
     }
 }
 
+/* Euler's equation with products of inertia, dw/dt = I^-1 (tau - w x I w). Out of line:
+   only a full tensor takes it, and the step inlines the body four times. */
+static __attribute__((noinline)) void euler_full(const qs_rigid_model *m, const qs_scalar *w,
+                                                 const qs_scalar tau[3], qs_scalar *dw)
+{
+    const qs_scalar p = w[0], q = w[1], r = w[2];
+    const qs_scalar(*in)[3] = m->inertia;
+    const qs_scalar h[3] = { in[0][0] * p + in[0][1] * q + in[0][2] * r,
+                             in[1][0] * p + in[1][1] * q + in[1][2] * r,
+                             in[2][0] * p + in[2][1] * q + in[2][2] * r };
+    const qs_scalar c[3] = { tau[0] - (q * h[2] - r * h[1]), tau[1] - (r * h[0] - p * h[2]),
+                             tau[2] - (p * h[1] - q * h[0]) };
+    const qs_scalar(*iv)[3] = m->inv_inertia;
+    for (int i = 0; i < 3; i++)
+        dw[i] = iv[i][0] * c[0] + iv[i][1] * c[1] + iv[i][2] * c[2];
+}
+
 /*
  * The 13 body derivatives. u = U1..U4 (N, N m), w = sum s_i Omega_i, dw = its time
  * derivative (rad/s^2).
@@ -235,15 +252,7 @@ static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m,
         dxdt[QS_RIGID_Q] = tau[1] * m->euler.inv_iy + m->euler.ky * r * p;
         dxdt[QS_RIGID_R] = tau[2] * m->euler.inv_iz + m->euler.kz * p * q;
     } else {
-        const qs_scalar(*in)[3] = m->inertia;
-        const qs_scalar h[3] = { in[0][0] * p + in[0][1] * q + in[0][2] * r,
-                                 in[1][0] * p + in[1][1] * q + in[1][2] * r,
-                                 in[2][0] * p + in[2][1] * q + in[2][2] * r };
-        const qs_scalar c[3] = { tau[0] - (q * h[2] - r * h[1]), tau[1] - (r * h[0] - p * h[2]),
-                                 tau[2] - (p * h[1] - q * h[0]) };
-        const qs_scalar(*iv)[3] = m->inv_inertia;
-        for (int i = 0; i < 3; i++)
-            dxdt[QS_RIGID_P + i] = iv[i][0] * c[0] + iv[i][1] * c[1] + iv[i][2] * c[2];
+        euler_full(m, &x[QS_RIGID_P], tau, &dxdt[QS_RIGID_P]);
     }
 }
 
@@ -277,17 +286,27 @@ void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX]
     rigid_body(m, x, u, w_rad_s, 0, dxdt);
 }
 
-/* k = f(xs) at one stage; when the rotors are steady, u and w are the step's. */
+/* k = f(xs) at one stage with the rotors moving. Out of line: the lag path is the rarer one,
+   and one copy of the body keeps a firmware image small. */
+static __attribute__((noinline)) void rigid_stage_lag(const qs_rigid_model *m,
+                                                      const qs_scalar *xs,
+                                                      const qs_rotor_input *in, qs_scalar *k)
+{
+    qs_scalar u[4], w;
+    qs_mixer_apply(&m->mixer, &xs[QS_RIGID_OMEGA1], u, &w);
+    const qs_scalar dw = rigid_rotors(m, xs, in, k);
+    rigid_body(m, xs, u, w, dw, k);
+}
+
+/* k = f(xs) at one stage: steady rotors, u and w the step's (inlined), or the lag path. */
 static QS_ALWAYS_INLINE void rigid_stage(const qs_rigid_model *m, const qs_scalar *xs, bool steady,
-                               const qs_rotor_input *in, qs_scalar u[4], qs_scalar *w,
+                               const qs_rotor_input *in, const qs_scalar u[4], qs_scalar w,
                                qs_scalar *k)
 {
-    qs_scalar dw = 0;
-    if (!steady) {
-        qs_mixer_apply(&m->mixer, &xs[QS_RIGID_OMEGA1], u, w);
-        dw = rigid_rotors(m, xs, in, k);
-    }
-    rigid_body(m, xs, u, *w, dw, k);
+    if (steady)
+        rigid_body(m, xs, u, w, 0, k);
+    else
+        rigid_stage_lag(m, xs, in, k);
 }
 
 static qs_scalar spin_sum(const qs_rigid_model *m, const qs_scalar *omega)
@@ -304,17 +323,17 @@ static QS_ALWAYS_INLINE void rigid_rk4(const qs_rigid_model *m, qs_rk4 *ws, qs_s
     /* Stage values in locals, not ws's buffers: with everything inlined and n constant the
        compiler keeps most of them in registers. */
     qs_scalar acc[QS_RIGID_NX], k[QS_RIGID_NX], xt[QS_RIGID_NX];
-    qs_scalar u[4], w;
-    qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
-    const qs_scalar dw = steady ? QS_K(0.0) : rigid_rotors(m, x, in, k);
-    rigid_body(m, x, u, w, dw, k);
-    qs_rk4_first(acc, xt, x, k, h2, n);
-    rigid_stage(m, xt, steady, in, u, &w, k);
-    qs_rk4_next(acc, xt, x, k, h2, n);
-    rigid_stage(m, xt, steady, in, u, &w, k);
-    qs_rk4_next(acc, xt, x, k, h, n);
-    rigid_stage(m, xt, steady, in, u, &w, k);
-    qs_rk4_last(x, acc, k, h6, n);
+    qs_scalar u[4], w = 0;
+    if (steady)
+        qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
+    rigid_stage(m, x, steady, in, u, w, k);
+    qs_rk4_first(acc, xt, x, k, h2, n, steady);
+    rigid_stage(m, xt, steady, in, u, w, k);
+    qs_rk4_next(acc, xt, x, k, h2, n, steady);
+    rigid_stage(m, xt, steady, in, u, w, k);
+    qs_rk4_next(acc, xt, x, k, h, n, steady);
+    rigid_stage(m, xt, steady, in, u, w, k);
+    qs_rk4_last(x, acc, k, h6, n, steady);
 }
 
 /*

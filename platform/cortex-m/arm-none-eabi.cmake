@@ -47,6 +47,9 @@ set(CMAKE_C_FLAGS_INIT "-mthumb ${_qs_cpu} -ffunction-sections -fdata-sections -
 set(CMAKE_ASM_FLAGS_INIT "-mthumb ${_qs_cpu}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-mthumb ${_qs_cpu} --specs=nano.specs -nostartfiles -Wl,--gc-sections")
 unset(_qs_cpu)
-# -O2 (not the host's -O3): the models' fully unrolled stage loops stay as fast, and the
-# flash footprint is smaller. The README's instruction counts are for this setting.
-set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags of Release builds")
+# -Os for everything, and -O2 for the two model files (QS_CM_PAPER_FLAGS / _RIGID_FLAGS in
+# CMakeLists.txt): the steps are where an image spends its time, the rest (init, ESC
+# decode) is small either way, and -Os keeps core+hal inside its 16 KiB flash budget. Not
+# the host's -O3: it unrolls and inlines the steps into 28 KiB. The README's instruction
+# counts are for this setting.
+set(CMAKE_C_FLAGS_RELEASE "-Os -DNDEBUG" CACHE STRING "Flags of Release builds")

@@ -42,32 +42,45 @@ qs_err qs_rk4_init(qs_rk4 *ws, qs_scalar h_s);
  *   qs_rk4_next:  acc += 2 k,      xt = x + c k   (after k2 with c = h/2, after k3 with c = h)
  *   qs_rk4_last:  x += h/6 (acc + k4)
  * The arrays are distinct (restrict), which lets the compiler keep values in registers.
+ * unroll (a constant at every call): true unrolls the loop in full even at -O2 (the
+ * firmware builds), for a model's specialised step with constant n, where a rolled loop's
+ * counter and address arithmetic cost as much as the sums; false keeps it rolled (compact,
+ * any n).
  */
+#if defined(__GNUC__) && !defined(__clang__)
+#define QS_UNROLL_STATES_ _Pragma("GCC unroll 17")
+#else
+#define QS_UNROLL_STATES_
+#endif
+#define QS_RK4_LOOP_(unroll, body)                 \
+    do {                                           \
+        if (unroll) {                              \
+            QS_UNROLL_STATES_                      \
+            for (size_t i = 0; i < n; i++) body    \
+        } else {                                   \
+            for (size_t i = 0; i < n; i++) body    \
+        }                                          \
+    } while (0)
+
 static inline void qs_rk4_first(qs_scalar *restrict acc, qs_scalar *restrict xt,
                                 const qs_scalar *restrict x, const qs_scalar *restrict k,
-                                qs_scalar half_h, size_t n)
+                                qs_scalar half_h, size_t n, bool unroll)
 {
-    for (size_t i = 0; i < n; i++) {
-        acc[i] = k[i];
-        xt[i] = x[i] + half_h * k[i];
-    }
+    QS_RK4_LOOP_(unroll, { acc[i] = k[i]; xt[i] = x[i] + half_h * k[i]; });
 }
 
 static inline void qs_rk4_next(qs_scalar *restrict acc, qs_scalar *restrict xt,
                                const qs_scalar *restrict x, const qs_scalar *restrict k,
-                               qs_scalar c, size_t n)
+                               qs_scalar c, size_t n, bool unroll)
 {
-    for (size_t i = 0; i < n; i++) {
-        acc[i] += QS_K(2.0) * k[i];
-        xt[i] = x[i] + c * k[i];
-    }
+    QS_RK4_LOOP_(unroll, { acc[i] += QS_K(2.0) * k[i]; xt[i] = x[i] + c * k[i]; });
 }
 
 static inline void qs_rk4_last(qs_scalar *restrict x, const qs_scalar *restrict acc,
-                               const qs_scalar *restrict k, qs_scalar sixth_h, size_t n)
+                               const qs_scalar *restrict k, qs_scalar sixth_h, size_t n,
+                               bool unroll)
 {
-    for (size_t i = 0; i < n; i++)
-        x[i] += sixth_h * (acc[i] + k[i]);
+    QS_RK4_LOOP_(unroll, { x[i] += sixth_h * (acc[i] + k[i]); });
 }
 
 /*
@@ -79,13 +92,13 @@ static inline void qs_rk4_step_inline(qs_rk4 *ws, qs_deriv_fn f, const void *mod
 {
     const qs_scalar h = ws->h_s, h2 = ws->half_h_s;
     f(model, x, input, ws->k);
-    qs_rk4_first(ws->acc, ws->xt, x, ws->k, h2, n);
+    qs_rk4_first(ws->acc, ws->xt, x, ws->k, h2, n, false);
     f(model, ws->xt, input, ws->k);
-    qs_rk4_next(ws->acc, ws->xt, x, ws->k, h2, n);
+    qs_rk4_next(ws->acc, ws->xt, x, ws->k, h2, n, false);
     f(model, ws->xt, input, ws->k);
-    qs_rk4_next(ws->acc, ws->xt, x, ws->k, h, n);
+    qs_rk4_next(ws->acc, ws->xt, x, ws->k, h, n, false);
     f(model, ws->xt, input, ws->k);
-    qs_rk4_last(x, ws->acc, ws->k, ws->sixth_h_s, n);
+    qs_rk4_last(x, ws->acc, ws->k, ws->sixth_h_s, n, false);
 }
 
 /* The same step for any user model (not inlined). n <= QS_STATE_MAX. */
