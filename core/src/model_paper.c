@@ -147,13 +147,15 @@ static QS_ALWAYS_INLINE void paper_stage_steady(const qs_paper_model *m, const q
     paper_body(m, xt, u, w, &t, k);
 }
 
-/* The four stages; steady and n are constants at both call sites, so the stage sums unroll. */
-static QS_ALWAYS_INLINE void paper_rk4(const qs_paper_model *m, qs_rk4 *ws, qs_scalar *x,
-                                       const qs_rotor_input *in, bool steady, size_t n)
+/*
+ * The four stages; steady and n are constants at both call sites, so the stage sums unroll.
+ * acc, k, xt: the caller's stage arrays of n entries (locals, not a buffer in ws: with the
+ * steady step inlined the compiler keeps them in registers instead of storing every k).
+ */
+static QS_ALWAYS_INLINE void paper_rk4(const qs_paper_model *m, const qs_rk4 *ws, qs_scalar *x,
+                                       const qs_rotor_input *in, bool steady, size_t n,
+                                       qs_scalar *acc, qs_scalar *k, qs_scalar *xt)
 {
-    /* Stage values in locals, not ws's buffers: with the steady step inlined and n
-       constant the compiler keeps them in registers instead of storing every k. */
-    qs_scalar acc[QS_PAPER_NX], k[QS_PAPER_NX], xt[QS_PAPER_NX];
     qs_scalar u[4], w;
     paper_trig t0;
     qs_sincos(x[QS_PAPER_PHI], &t0.s_phi, &t0.c_phi);
@@ -183,6 +185,22 @@ static QS_ALWAYS_INLINE void paper_rk4(const qs_paper_model *m, qs_rk4 *ws, qs_s
     qs_rk4_last(x, acc, k, ws->sixth_h_s, n, steady);
 }
 
+/* The two specialisations, each its own function so that a step's stack is the larger of
+   their frames, not the sum. */
+static __attribute__((noinline)) void paper_step_steady(const qs_paper_model *m,
+                                                        const qs_rk4 *ws, qs_scalar *x)
+{
+    qs_scalar acc[QS_PAPER_OMEGA1], k[QS_PAPER_OMEGA1], xt[QS_PAPER_OMEGA1];
+    paper_rk4(m, ws, x, NULL, true, QS_PAPER_OMEGA1, acc, k, xt);
+}
+
+static __attribute__((noinline)) void paper_step_lag(const qs_paper_model *m, const qs_rk4 *ws,
+                                                     qs_scalar *x, const qs_rotor_input *in)
+{
+    qs_scalar acc[QS_PAPER_NX], k[QS_PAPER_NX], xt[QS_PAPER_NX];
+    paper_rk4(m, ws, x, in, false, QS_PAPER_NX, acc, k, xt);
+}
+
 /*
  * The RK4 step of qs/rk4.h written out for this model, with two savings that do not change
  * the method: the tilt angles' sin/cos are evaluated in full once per step and shifted to
@@ -190,7 +208,7 @@ static QS_ALWAYS_INLINE void paper_rk4(const qs_paper_model *m, qs_rk4 *ws, qs_s
  * (ideal motors, or rotors at their command) U1..U4 and w are computed once, the rotor
  * states skipped: their stage values would be bit-for-bit the start values anyway.
  */
-void qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
+void qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, const qs_rk4 *ws,
                    qs_scalar x[QS_PAPER_NX], const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT])
 {
     qs_rotor_input in;
@@ -199,7 +217,7 @@ void qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
     for (int i = 0; i < QS_ROTOR_COUNT; i++)
         steady = steady && (in.rate_1_s[i] == 0 || x[QS_PAPER_OMEGA1 + i] == in.omega_cmd_rad_s[i]);
     if (steady)
-        paper_rk4(m, ws, x, &in, true, QS_PAPER_OMEGA1);
+        paper_step_steady(m, ws, x);
     else
-        paper_rk4(m, ws, x, &in, false, QS_PAPER_NX);
+        paper_step_lag(m, ws, x, &in);
 }

@@ -315,14 +315,16 @@ static qs_scalar spin_sum(const qs_rigid_model *m, const qs_scalar *omega)
            m->mixer.spin[2] * omega[2] + m->mixer.spin[3] * omega[3];
 }
 
-/* The four stages; steady and n are constants at both call sites. */
-static QS_ALWAYS_INLINE void rigid_rk4(const qs_rigid_model *m, qs_rk4 *ws, qs_scalar *x,
-                                       const qs_rotor_input *in, bool steady, size_t n)
+/*
+ * The four stages; steady and n are constants at both call sites. acc, k, xt: the caller's
+ * stage arrays of n entries (locals: with everything inlined and n constant the compiler
+ * keeps many of them in registers; steady steps touch no rotor entry, so theirs are 13).
+ */
+static QS_ALWAYS_INLINE void rigid_rk4(const qs_rigid_model *m, const qs_rk4 *ws, qs_scalar *x,
+                                       const qs_rotor_input *in, bool steady, size_t n,
+                                       qs_scalar *acc, qs_scalar *k, qs_scalar *xt)
 {
     const qs_scalar h = ws->h_s, h2 = ws->half_h_s, h6 = ws->sixth_h_s;
-    /* Stage values in locals, not ws's buffers: with everything inlined and n constant the
-       compiler keeps most of them in registers. */
-    qs_scalar acc[QS_RIGID_NX], k[QS_RIGID_NX], xt[QS_RIGID_NX];
     qs_scalar u[4], w = 0;
     if (steady)
         qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
@@ -336,12 +338,28 @@ static QS_ALWAYS_INLINE void rigid_rk4(const qs_rigid_model *m, qs_rk4 *ws, qs_s
     qs_rk4_last(x, acc, k, h6, n, steady);
 }
 
+/* The two specialisations, each its own function so that a step's stack is the larger of
+   their frames, not the sum. */
+static __attribute__((noinline)) void rigid_step_steady(const qs_rigid_model *m,
+                                                        const qs_rk4 *ws, qs_scalar *x)
+{
+    qs_scalar acc[QS_RIGID_OMEGA1], k[QS_RIGID_OMEGA1], xt[QS_RIGID_OMEGA1];
+    rigid_rk4(m, ws, x, NULL, true, QS_RIGID_OMEGA1, acc, k, xt);
+}
+
+static __attribute__((noinline)) void rigid_step_lag(const qs_rigid_model *m, const qs_rk4 *ws,
+                                                     qs_scalar *x, const qs_rotor_input *in)
+{
+    qs_scalar acc[QS_RIGID_NX], k[QS_RIGID_NX], xt[QS_RIGID_NX];
+    rigid_rk4(m, ws, x, in, false, QS_RIGID_NX, acc, k, xt);
+}
+
 /*
  * RK4 of qs/rk4.h written out for this model, with the paper step's saving: when no rotor
  * speed can change during the step, U and w are computed once and the rotor states
  * skipped (their stage values would be the start values bit for bit).
  */
-void qs_rigid_step(const qs_rigid_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
+void qs_rigid_step(const qs_rigid_model *m, const qs_rotor_lag *lag, const qs_rk4 *ws,
                    qs_scalar x[QS_RIGID_NX], const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT])
 {
     qs_scalar *const omega = &x[QS_RIGID_OMEGA1];
@@ -363,9 +381,9 @@ void qs_rigid_step(const qs_rigid_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
         steady = steady && (in.rate_1_s[i] == 0 || omega[i] == in.omega_cmd_rad_s[i]);
     /* Two specialised copies: constant n lets the compiler unroll the stage sums. */
     if (steady)
-        rigid_rk4(m, ws, x, &in, true, QS_RIGID_OMEGA1);
+        rigid_step_steady(m, ws, x);
     else
-        rigid_rk4(m, ws, x, &in, false, QS_RIGID_NX);
+        rigid_step_lag(m, ws, x, &in);
 
     /* |q| back to 1: one Newton step of 1/sqrt(|q|^2), see the header. */
     qs_scalar *const qv = &x[QS_RIGID_QW];

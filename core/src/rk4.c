@@ -15,8 +15,8 @@ qs_err qs_rk4_init(qs_rk4 *ws, qs_scalar h_s)
     return QS_OK;
 }
 
-void qs_rk4_step(qs_rk4 *ws, qs_deriv_fn f, const void *model, const void *input, qs_scalar *x,
-                 size_t n)
+void qs_rk4_step(const qs_rk4 *ws, qs_deriv_fn f, const void *model, const void *input,
+                 qs_scalar *x, size_t n)
 {
     if (n > QS_STATE_MAX)
         n = QS_STATE_MAX;

@@ -78,7 +78,7 @@ void qs_paper_body_deriv(const qs_paper_model *m, const qs_scalar x[QS_PAPER_NX]
  * One RK4 step of h = ws->h_s with rotor commands omega_cmd_rad_s held over the step
  * (steady-state targets of the motor lag), x updated in place.
  */
-void qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
+void qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, const qs_rk4 *ws,
                    qs_scalar x[QS_PAPER_NX], const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT]);
 
 #endif /* QS_MODEL_PAPER_H */

@@ -108,7 +108,7 @@ void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX]
                          qs_scalar dxdt[QS_RIGID_OMEGA1]);
 
 /* One RK4 step of h = ws->h_s, commands held over the step, then the renormalisation. */
-void qs_rigid_step(const qs_rigid_model *m, const qs_rotor_lag *lag, qs_rk4 *ws,
+void qs_rigid_step(const qs_rigid_model *m, const qs_rotor_lag *lag, const qs_rk4 *ws,
                    qs_scalar x[QS_RIGID_NX], const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT]);
 
 /*

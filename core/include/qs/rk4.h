@@ -4,9 +4,13 @@
  *   k1 = f(x), k2 = f(x + h/2 k1), k3 = f(x + h/2 k2), k4 = f(x + h k3)
  *   x <- x + h/6 ((k1 + 2 k2 + 2 k3) + k4)     (summed in this order, stage by stage)
  *
- * Allocation-free: the stage buffers live in the caller-owned qs_rk4, sized for the
- * largest state of any model (QS_STATE_MAX, fixed at compile time). h/2 and h/6 are
- * precomputed by qs_rk4_init, so a step does no division.
+ * Allocation-free. The stage values (three arrays: acc keeps k1 + 2 k2 + 2 k3 as the stages
+ * go, k the current stage, xt its argument) are locals of the step, of fixed size
+ * (QS_STATE_MAX, or the model's own state size): they are dead between steps, so keeping
+ * them in qs_rk4 (the style guide's default) would only add 3 n scalars to every vehicle's
+ * static RAM, the scarcer budget on a flight controller; the stack they take is bounded
+ * and measured with the step's (README, footprint). h/2 and h/6 are precomputed by
+ * qs_rk4_init, so a step does no division.
  */
 #ifndef QS_RK4_H
 #define QS_RK4_H
@@ -27,9 +31,6 @@ typedef struct qs_rk4 {
     qs_scalar h_s;       /* step */
     qs_scalar half_h_s;  /* h/2 */
     qs_scalar sixth_h_s; /* h/6 */
-    /* Three buffers, not five: acc keeps k1 + 2 k2 + 2 k3 as the stages go, k the current
-       stage, xt its argument (RAM matters on a microcontroller). */
-    qs_scalar acc[QS_STATE_MAX], k[QS_STATE_MAX], xt[QS_STATE_MAX];
 } qs_rk4;
 
 /* Set the step h (s, finite, > 0). QS_ERR_NONFINITE / QS_ERR_NONPOSITIVE / QS_ERR_ARG. */
@@ -87,22 +88,23 @@ static inline void qs_rk4_last(qs_scalar *restrict x, const qs_scalar *restrict 
  * One step of n <= QS_STATE_MAX states, in place. Inline so that a model calling it with
  * its own f and constant n gets a specialised, fully inlined step.
  */
-static inline void qs_rk4_step_inline(qs_rk4 *ws, qs_deriv_fn f, const void *model,
+static inline void qs_rk4_step_inline(const qs_rk4 *ws, qs_deriv_fn f, const void *model,
                                       const void *input, qs_scalar *x, size_t n)
 {
     const qs_scalar h = ws->h_s, h2 = ws->half_h_s;
-    f(model, x, input, ws->k);
-    qs_rk4_first(ws->acc, ws->xt, x, ws->k, h2, n, false);
-    f(model, ws->xt, input, ws->k);
-    qs_rk4_next(ws->acc, ws->xt, x, ws->k, h2, n, false);
-    f(model, ws->xt, input, ws->k);
-    qs_rk4_next(ws->acc, ws->xt, x, ws->k, h, n, false);
-    f(model, ws->xt, input, ws->k);
-    qs_rk4_last(x, ws->acc, ws->k, ws->sixth_h_s, n, false);
+    qs_scalar acc[QS_STATE_MAX], k[QS_STATE_MAX], xt[QS_STATE_MAX];
+    f(model, x, input, k);
+    qs_rk4_first(acc, xt, x, k, h2, n, false);
+    f(model, xt, input, k);
+    qs_rk4_next(acc, xt, x, k, h2, n, false);
+    f(model, xt, input, k);
+    qs_rk4_next(acc, xt, x, k, h, n, false);
+    f(model, xt, input, k);
+    qs_rk4_last(x, acc, k, ws->sixth_h_s, n, false);
 }
 
 /* The same step for any user model (not inlined). n <= QS_STATE_MAX. */
-void qs_rk4_step(qs_rk4 *ws, qs_deriv_fn f, const void *model, const void *input, qs_scalar *x,
-                 size_t n);
+void qs_rk4_step(const qs_rk4 *ws, qs_deriv_fn f, const void *model, const void *input,
+                 qs_scalar *x, size_t n);
 
 #endif /* QS_RK4_H */
