@@ -95,7 +95,7 @@ qs_cm_image(firmware-${board} ${board} ${board_hz} board_main.c)
 # Footprint and stack of core+hal in the board image, against the budgets (16 KiB flash,
 # 1 KiB for one vehicle, 1 KiB stack per step). Enforced on the M4F float build, the
 # flight-controller target the budgets are for; the soft-float and double builds exceed
-# some of them (README-section.md: by how much and why) and are reported.
+# some of them (README "Footprint and stack": by how much and why) and are reported.
 if(QS_CM_CPU STREQUAL "cortex-m4f" AND QS_SCALAR STREQUAL "float")
   set(enforce ON)
 else()
