@@ -286,29 +286,6 @@ void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX]
     rigid_body(m, x, u, w_rad_s, 0, dxdt);
 }
 
-/* k = f(xs) at one stage with the rotors moving. Out of line: the lag path is the rarer one,
-   and one copy of the body keeps a firmware image small. */
-static __attribute__((noinline)) void rigid_stage_lag(const qs_rigid_model *m,
-                                                      const qs_scalar *xs,
-                                                      const qs_rotor_input *in, qs_scalar *k)
-{
-    qs_scalar u[4], w;
-    qs_mixer_apply(&m->mixer, &xs[QS_RIGID_OMEGA1], u, &w);
-    const qs_scalar dw = rigid_rotors(m, xs, in, k);
-    rigid_body(m, xs, u, w, dw, k);
-}
-
-/* k = f(xs) at one stage: steady rotors, u and w the step's (inlined), or the lag path. */
-static QS_ALWAYS_INLINE void rigid_stage(const qs_rigid_model *m, const qs_scalar *xs, bool steady,
-                               const qs_rotor_input *in, const qs_scalar u[4], qs_scalar w,
-                               qs_scalar *k)
-{
-    if (steady)
-        rigid_body(m, xs, u, w, 0, k);
-    else
-        rigid_stage_lag(m, xs, in, k);
-}
-
 static qs_scalar spin_sum(const qs_rigid_model *m, const qs_scalar *omega)
 {
     return m->mixer.spin[0] * omega[0] + m->mixer.spin[1] * omega[1] +
@@ -316,42 +293,50 @@ static qs_scalar spin_sum(const qs_rigid_model *m, const qs_scalar *omega)
 }
 
 /*
- * The four stages; steady and n are constants at both call sites. acc, k, xt: the caller's
- * stage arrays of n entries (locals: with everything inlined and n constant the compiler
- * keeps many of them in registers; steady steps touch no rotor entry, so theirs are 13).
+ * The steady step (rotors at their command: 13 states, U and w the step's): the four stages
+ * inlined with their sums unrolled; the stage values in locals, which the compiler keeps
+ * largely in registers.
  */
-static QS_ALWAYS_INLINE void rigid_rk4(const qs_rigid_model *m, const qs_rk4 *ws, qs_scalar *x,
-                                       const qs_rotor_input *in, bool steady, size_t n,
-                                       qs_scalar *acc, qs_scalar *k, qs_scalar *xt)
-{
-    const qs_scalar h = ws->h_s, h2 = ws->half_h_s, h6 = ws->sixth_h_s;
-    qs_scalar u[4], w = 0;
-    if (steady)
-        qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
-    rigid_stage(m, x, steady, in, u, w, k);
-    qs_rk4_first(acc, xt, x, k, h2, n, steady);
-    rigid_stage(m, xt, steady, in, u, w, k);
-    qs_rk4_next(acc, xt, x, k, h2, n, steady);
-    rigid_stage(m, xt, steady, in, u, w, k);
-    qs_rk4_next(acc, xt, x, k, h, n, steady);
-    rigid_stage(m, xt, steady, in, u, w, k);
-    qs_rk4_last(x, acc, k, h6, n, steady);
-}
-
-/* The two specialisations, each its own function so that a step's stack is the larger of
-   their frames, not the sum. */
 static __attribute__((noinline)) void rigid_step_steady(const qs_rigid_model *m,
                                                         const qs_rk4 *ws, qs_scalar *x)
 {
+    const size_t n = QS_RIGID_OMEGA1;
     qs_scalar acc[QS_RIGID_OMEGA1], k[QS_RIGID_OMEGA1], xt[QS_RIGID_OMEGA1];
-    rigid_rk4(m, ws, x, NULL, true, QS_RIGID_OMEGA1, acc, k, xt);
+    qs_scalar u[4], w;
+    qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
+    rigid_body(m, x, u, w, 0, k);
+    qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, true);
+    rigid_body(m, xt, u, w, 0, k);
+    qs_rk4_next(acc, xt, x, k, ws->half_h_s, n, true);
+    rigid_body(m, xt, u, w, 0, k);
+    qs_rk4_next(acc, xt, x, k, ws->h_s, n, true);
+    rigid_body(m, xt, u, w, 0, k);
+    qs_rk4_last(x, acc, k, ws->sixth_h_s, n, true);
 }
 
+/*
+ * The motor-lag step (17 states): the four stages as a loop around one inlined body, sums
+ * rolled. Compact, for the rarer case; and no stage call nests its frame under the step's
+ * (the deepest stack of a step is this path's).
+ */
 static __attribute__((noinline)) void rigid_step_lag(const qs_rigid_model *m, const qs_rk4 *ws,
                                                      qs_scalar *x, const qs_rotor_input *in)
 {
+    const size_t n = QS_RIGID_NX;
     qs_scalar acc[QS_RIGID_NX], k[QS_RIGID_NX], xt[QS_RIGID_NX];
-    rigid_rk4(m, ws, x, in, false, QS_RIGID_NX, acc, k, xt);
+    for (int s = 0; s < 4; s++) {
+        const qs_scalar *xs = s == 0 ? x : xt;
+        qs_scalar u[4], w;
+        qs_mixer_apply(&m->mixer, &xs[QS_RIGID_OMEGA1], u, &w);
+        const qs_scalar dw = rigid_rotors(m, xs, in, k);
+        rigid_body(m, xs, u, w, dw, k);
+        if (s == 0)
+            qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, false);
+        else if (s < 3)
+            qs_rk4_next(acc, xt, x, k, s == 1 ? ws->half_h_s : ws->h_s, n, false);
+        else
+            qs_rk4_last(x, acc, k, ws->sixth_h_s, n, false);
+    }
 }
 
 /*
