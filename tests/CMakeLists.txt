@@ -51,6 +51,13 @@ foreach(c a b c d e f)
 endforeach()
 add_test(NAME test_fig2_rigid COMMAND test_fig2 $<TARGET_FILE:quadsim> all rigid)
 add_test(NAME test_fig2_bad_input COMMAND test_fig2 $<TARGET_FILE:quadsim> bad-input)
+# tools/plot-fig2: its errors always; the PNG where gnuplot is installed (else skipped).
+foreach(mode usage png)
+  add_test(NAME test_plot_fig2_${mode}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot_fig2.sh $<TARGET_FILE:quadsim>
+            ${PROJECT_SOURCE_DIR}/tools/plot-fig2 ${mode})
+  set_tests_properties(test_plot_fig2_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
 set_tests_properties(${QS_FIG2_TESTS} test_fig2_rigid test_fig2_bad_input PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 300 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
 unset(QS_TEST_ARGS)
