@@ -2,19 +2,19 @@
 
 #include <math.h>
 
-/* Solve the 4 x 4 system m w = rhs in place by Gaussian elimination with partial pivoting.
-   Returns false when a pivot is 0 (cannot happen for a mixer qs_mixer_init accepted). */
-static bool solve4(double m[4][4], double rhs[4], double w[4])
+/* Solve the n x n system (n <= 4) m x = rhs in place by Gaussian elimination with partial
+   pivoting. Returns false when a pivot is 0 (a singular m). */
+static bool solve(int n, double m[4][4], double rhs[4], double x[4])
 {
-    for (int c = 0; c < 4; c++) {
+    for (int c = 0; c < n; c++) {
         int piv = c;
-        for (int r = c + 1; r < 4; r++)
+        for (int r = c + 1; r < n; r++)
             if (fabs(m[r][c]) > fabs(m[piv][c]))
                 piv = r;
         if (m[piv][c] == 0)
             return false;
         if (piv != c) {
-            for (int k = 0; k < 4; k++) {
+            for (int k = 0; k < n; k++) {
                 const double t = m[c][k];
                 m[c][k] = m[piv][k];
                 m[piv][k] = t;
@@ -23,18 +23,59 @@ static bool solve4(double m[4][4], double rhs[4], double w[4])
             rhs[c] = rhs[piv];
             rhs[piv] = t;
         }
-        for (int r = c + 1; r < 4; r++) {
+        for (int r = c + 1; r < n; r++) {
             const double f = m[r][c] / m[c][c];
-            for (int k = c; k < 4; k++)
+            for (int k = c; k < n; k++)
                 m[r][k] -= f * m[c][k];
             rhs[r] -= f * rhs[c];
         }
     }
-    for (int r = 3; r >= 0; r--) {
+    for (int r = n - 1; r >= 0; r--) {
         double s = rhs[r];
-        for (int k = r + 1; k < 4; k++)
-            s -= m[r][k] * w[k];
-        w[r] = s / m[r][r];
+        for (int k = r + 1; k < n; k++)
+            s -= m[r][k] * x[k];
+        x[r] = s / m[r][r];
+    }
+    return true;
+}
+
+/*
+ * The smallest W (2-norm) with coef_k . W = (1, 0, 0, 0)_k over the rows k of the mix that
+ * are not all zero: W = C^T (C C^T)^-1 e_1. With all four rows this is C^-1 e_1, the one
+ * solution; a frame without yaw drag (d = 0: a zero yaw row) leaves one degree of freedom,
+ * and the smallest W spreads the thrust as evenly as the other rows allow. For a symmetric
+ * frame C C^T = 4 I exactly (the rows are orthogonal +-1 vectors), so every W_i is 1/4 to
+ * the bit. Returns false when the rows used are dependent (no trim direction).
+ */
+static bool trim_direction(const qs_mixer *mx, double w[QS_ROTOR_COUNT])
+{
+    double c[4][QS_ROTOR_COUNT];
+    int n = 0;
+    for (int k = 0; k < 4; k++) {
+        bool zero = true;
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            zero = zero && mx->coef[k][i] == 0;
+        if (zero && k > 0)
+            continue;
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            c[n][i] = (double)mx->coef[k][i];
+        n++;
+    }
+    double g[4][4], rhs[4] = { 1, 0, 0, 0 }, z[4];
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++) {
+            double sum = 0;
+            for (int i = 0; i < QS_ROTOR_COUNT; i++)
+                sum += c[a][i] * c[b][i];
+            g[a][b] = sum;
+        }
+    if (!solve(n, g, rhs, z))
+        return false;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        double sum = 0;
+        for (int a = 0; a < n; a++)
+            sum += c[a][i] * z[a];
+        w[i] = sum;
     }
     return true;
 }
@@ -59,15 +100,15 @@ qs_err qs_trim_hover(const qs_vehicle *v, const qs_params *p, qs_trim *out)
     const double g = (double)p->gravity_m_s2, mass = (double)p->mass_kg;
 
     /* Row k of the mix is scale_k sum_i coef_ki W_i, so W = (M g / scale_0) y with
-       coef y = (1, 0, 0, 0). For a symmetric frame coef is +-1 and y = 1/4 comes out of the
-       elimination exactly (small dyadic numbers), so all four W_i are the same M g / (4 b)
-       to the bit, and the body feels exactly no torque. */
-    double m[4][4], rhs[4] = { 1, 0, 0, 0 }, w[4];
-    for (int k = 0; k < 4; k++)
+       coef y = (1, 0, 0, 0) (trim_direction). */
+    double w[QS_ROTOR_COUNT];
+    if (!trim_direction(mx, w)) {
         for (int i = 0; i < QS_ROTOR_COUNT; i++)
-            m[k][i] = (double)mx->coef[k][i];
-    if (!solve4(m, rhs, w))
-        return QS_ERR_ARG;
+            out->omega_rad_s[i] = 0;
+        out->accel_m_s2 = out->ang_accel_rad_s2 = INFINITY;
+        out->accel_tol_m_s2 = out->ang_accel_tol_rad_s2 = 0;
+        return QS_ERR_GEOMETRY;
+    }
     for (int i = 0; i < QS_ROTOR_COUNT; i++)
         w[i] *= mass * g / (double)mx->scale[0];
     bool ok = true;

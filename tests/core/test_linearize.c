@@ -847,6 +847,36 @@ static void test_validation(void)
     QS_CHECK(qs_lin_state_name(QS_MODEL_COUNT, 0) == NULL);
 }
 
+/*
+ * A frame without yaw drag (d = 0): the yaw row of the mix is zero, so the trim has one
+ * free direction. The documented choice, the smallest W, is by symmetry the equal spread:
+ * W_i = M g / (4 b) on every rotor, as on the frame with drag. A frame whose roll row is a
+ * multiple of the thrust row (every rotor on the left, y = +l) cannot trim at all.
+ */
+static void test_trim_without_yaw_drag(void)
+{
+    static qs_trim t;
+    for (int model = 0; model < 2; model++) {
+        QS_CHECK_INT(qs_params_preset("paper-table1", &P), QS_OK);
+        P.drag_coeff_n_m_s2 = 0;
+        QS_CHECK_INT(qs_frame_preset(QS_FRAME_PAPER, &P, &F), QS_OK);
+        QS_CHECK_INT(qs_vehicle_init(&V, (qs_model_id)model, &P, &F, QS_K(0.001)), QS_OK);
+        QS_CHECK_INT(qs_trim_hover(&V, &P, &t), QS_OK);
+        const double hover = sqrt((double)P.mass_kg * (double)P.gravity_m_s2 /
+                                  (4.0 * (double)P.thrust_coeff_n_s2));
+        for (int i = 0; i < 4; i++)
+            QS_CHECK_REL(t.omega_rad_s[i], hover, 4 * EPS);
+        QS_CHECK(t.accel_m_s2 <= t.accel_tol_m_s2);
+        QS_CHECK(t.ang_accel_rad_s2 <= t.ang_accel_tol_rad_s2);
+
+        for (int i = 0; i < 4; i++)
+            F.rotor[i].y_m = P.arm_m;
+        QS_CHECK_INT(qs_vehicle_init(&V, (qs_model_id)model, &P, &F, QS_K(0.001)), QS_OK);
+        QS_CHECK_INT(qs_trim_hover(&V, &P, &t), QS_ERR_GEOMETRY);
+        QS_CHECK(t.omega_rad_s[0] == 0 && isinf(t.accel_m_s2));
+    }
+}
+
 int main(void)
 {
     test_analytic_vs_numeric();
@@ -857,6 +887,7 @@ int main(void)
     test_rigid_hover();
     test_rigid_rotating();
     test_trim();
+    test_trim_without_yaw_drag();
     test_validation();
     return qs_test_finish("test_linearize");
 }

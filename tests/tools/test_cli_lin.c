@@ -36,7 +36,7 @@ enum { PX, PVX, PY, PVY, PZ, PVZ, PPHI, PDPHI, PTHETA, PDTHETA, PPSI, PDPSI };
 /* Rigid linearisation states (qs/linearize.h). */
 enum { RX, RY, RZ, RVX, RVY, RVZ, REX, REY, REZ, RP, RQ, RR };
 
-static char p_lo[400], p_drag[400], p_g0[400], p_drag_g0[400], p_badkey[400], p_missing[400];
+static char p_lo[400], p_drag[400], p_g0[400], p_drag_g0[400], p_badkey[400], p_missing[400], p_d0[400];
 
 static double tol(double for_double, double for_float)
 {
@@ -934,7 +934,12 @@ static void test_errors(void)
     /* Iz = 3.086 > Ix + Iy: a warning, an error under --strict. */
     ERR(ARGS("lin", "--strict"), "izz_kg_m2");
     /* omega_max 700 < the hover speed 810. */
-    ERR(ARGS("lin", "--params", p_lo), "no hover trim");
+    ERR(ARGS("lin", "--params", p_lo), "no hover trim", "rotor 1 would need",
+        "above omega_max_rad_s 700");
+    ERR(ARGS("lin", "--params", p_g0, "--model", "rigid"), "no hover trim", "zero thrust");
+    /* beyond the models' sin/cos range: refused, not linearised through NaN */
+    ERR(ARGS("lin", "--ic", "phi=1e30"), "phi", "1e4 rad"); /* finite in float too */
+    ERR(ARGS("lin", "--model", "rigid", "--ic", "psi=-2e4"), "psi", "1e4 rad");
     ERR(ARGS("lin", "--params", p_lo, "--omega", "750,600,600,600"), "750", "omega_max_rad_s");
 
     /* The edges that are fine: omega_max itself, and explicit speeds where hover is not. */
@@ -948,6 +953,33 @@ static void test_errors(void)
                     4);
     if (c.ok)
         QS_CHECK_REL(c.a[PVY][PTHETA], 4 * BT * 600.0 * 600.0 / M, tol(1e-12, 1e-6));
+}
+
+/*
+ * d = 0 (no yaw drag): the yaw row of the mix is zero and the trim takes the smallest W, by
+ * symmetry the equal hover speed sqrt(M g / (4 b)). Then B's dpsi row is 0 too, so psi and
+ * dpsi join x and vx among the states no input reaches: rank 12 - 4 = 8.
+ */
+static void test_no_yaw_drag(void)
+{
+    result r = run_q(ARGS("lin", "--params", p_d0));
+    QS_CHECK_INT(r.status, 0);
+    QS_CHECK_INT(r.err_len, 0);
+    const char *sp = find_line(r.out, "rotor speeds (rad/s): ");
+    QS_CHECK(sp != NULL);
+    if (sp != NULL) {
+        const double h = sqrt(M * G / (4 * BT));
+        char *end;
+        const char *q = sp + strlen("rotor speeds (rad/s): ");
+        for (int i = 0; i < 4; i++) {
+            const double w = strtod(q, &end);
+            QS_CHECK(end != q);
+            QS_CHECK_REL(w, h, 1e-8); /* printed with %.9g */
+            q = end;
+        }
+    }
+    check_whole_line(r.out, "controllability: rank 8 of 12 (not controllable)");
+    result_free(&r);
 }
 
 static void test_help(void)
@@ -978,20 +1010,23 @@ static bool setup(void)
     snprintf(p_drag_g0, sizeof p_drag_g0, "%s/drag_g0.params", scratch);
     snprintf(p_badkey, sizeof p_badkey, "%s/badkey.params", scratch);
     snprintf(p_missing, sizeof p_missing, "%s/no-such.params", scratch);
+    snprintf(p_d0, sizeof p_d0, "%s/d0.params", scratch);
 #define DRAG                                                                                       \
     "drag_lin_x_n_s_m = 0.3\ndrag_lin_y_n_s_m = 0.4\ndrag_lin_z_n_s_m = 0.5\n"                     \
     "damp_rot_x_n_m_s = 0.05\ndamp_rot_y_n_m_s = 0.07\ndamp_rot_z_n_m_s = 2\n"
     return write_str(p_lo, "omega_max_rad_s = 700\n") && write_str(p_drag, DRAG) &&
            write_str(p_g0, "gravity_m_s2 = 0\n") &&
            write_str(p_drag_g0, DRAG "gravity_m_s2 = 0\n") &&
-           write_str(p_badkey, "no_such_key = 1\n");
+           write_str(p_badkey, "no_such_key = 1\n") &&
+           write_str(p_d0, "drag_coeff_n_m_s2 = 0\n");
 #undef DRAG
 }
 
 static void teardown(void)
 {
     scratch_teardown(
-        ARGS("lo.params", "drag.params", "g0.params", "drag_g0.params", "badkey.params"));
+        ARGS("lo.params", "drag.params", "g0.params", "drag_g0.params", "badkey.params",
+             "d0.params"));
 }
 
 int main(int argc, char **argv)
@@ -1014,6 +1049,7 @@ int main(int argc, char **argv)
     test_numeric_hover();
     test_verdicts();
     test_errors();
+    test_no_yaw_drag();
     test_help();
     teardown();
     return qs_test_finish("test_cli_lin");

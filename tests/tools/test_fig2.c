@@ -275,6 +275,7 @@ static void bad_input(void)
     expect_error(ARGS("fig2", "--out", ""), ARGS("--out", "empty"));
     expect_error(ARGS("fig2", "--out", file), ARGS("not a directory"));
     expect_error(ARGS("fig2", "--out"), ARGS("--out"));
+    expect_error(ARGS("fig2", "--every", "5"), ARGS("--every needs --out"));
     /* nothing was written: the directory of the bad runs was never made, the file kept */
     QS_CHECK_INT(count_entries(dir), -1);
     size_t len;

@@ -22,6 +22,9 @@ if [ "$mode" = usage ]; then
     sh "$plot" "$tmp/none" >"$tmp/out" 2>"$tmp/err"
     check "missing directory" $? 2 "$tmp/err" "fig2_a_linear.csv: not found"
     "$quadsim" fig2 --out "$tmp/figs" >/dev/null || { echo "FAILED: quadsim fig2 --out" >&2; exit 1; }
+    sh "$plot" "$tmp/figs" "$tmp/no/such/x.png" >"$tmp/out" 2>"$tmp/err"
+    check "unwritable output" $? 2 "$tmp/err" "cannot write there"
+    [ -s "$tmp/out" ] && { echo "FAILED: output on stdout for an error" >&2; fail=1; }
     # no gnuplot on PATH: the script needs nothing else before it looks for it
     PATH=/nonexistent "$(command -v sh)" "$plot" "$tmp/figs" >"$tmp/out" 2>"$tmp/err"
     check "gnuplot missing" $? 1 "$tmp/err" "apt-get install gnuplot-nox"

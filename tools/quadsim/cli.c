@@ -247,6 +247,12 @@ int cli_apply_ic(const char *cmd, const char *spec, qs_model_id id, qs_scalar *x
             return cli_fail(cmd, "--ic: '%s' is not a finite number (state '%s')", eq + 1, item);
         if (k >= QS_IC_ROTOR1 && v < 0)
             return cli_fail(cmd, "--ic: rotor speed %s must be >= 0", item);
+        /* The models' sin/cos hold their accuracy up to 1e4 rad (qs/trig.h) */
+        if ((strcmp(item, "phi") == 0 || strcmp(item, "theta") == 0 || strcmp(item, "psi") == 0) &&
+            !(fabs((double)v) <= 1e4))
+            return cli_fail(cmd, "--ic: %s = %s is outside |angle| <= 1e4 rad (the range of the "
+                                 "models' sin/cos)",
+                            item, eq + 1);
         x[k] = v;
         set[k] = true;
         if (comma == NULL)

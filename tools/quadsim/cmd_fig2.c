@@ -245,6 +245,8 @@ int cmd_fig2(int argc, char **argv)
         return cli_fail(CMD, "--every: '%s' is not a whole number >= 1", every_s);
     if (out_dir != NULL && out_dir[0] == '\0')
         return cli_fail(CMD, "--out: empty directory name");
+    if (every_s != NULL && out_dir == NULL)
+        return cli_fail(CMD, "--every needs --out (it sets the rows of the CSV files)");
 
     qs_params p;
     qs_params_preset("paper-table1", &p);
@@ -268,7 +270,7 @@ int cmd_fig2(int argc, char **argv)
     qs_mixer_apply(&v[1].m.paper.mixer, hover, u, &w);
     const double a = (double)u[0] / (double)p.mass_kg, g = (double)p.gravity_m_s2;
 
-    /* The linearisation about that hover, and exp(A dt_out) for the linear rows. */
+    /* The linearisation about that hover; its rows are exp(A t) x0 at each written t. */
     qs_scalar x0[QS_PAPER_NX] = { 0 };
     for (int i = 0; i < QS_ROTOR_COUNT; i++)
         x0[QS_PAPER_OMEGA1 + i] = hover[i];

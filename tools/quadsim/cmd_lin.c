@@ -141,6 +141,56 @@ static double max_abs(const double *x, size_t n)
     return m;
 }
 
+/* The one line for a hover trim that failed, naming the cause. */
+static int trim_failure(qs_err err, const qs_trim *t, const qs_params *p)
+{
+    if (err == QS_ERR_GEOMETRY)
+        return cli_fail(CMD, "no hover trim: the rotor table's thrust, roll and pitch are not "
+                             "independent");
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        if (t->omega_rad_s[i] == 0)
+            return cli_fail(CMD, "no hover trim: rotor %d would need zero thrust (M g = 0?)",
+                            i + 1);
+        if (!(t->omega_rad_s[i] > 0))
+            return cli_fail(CMD, "no hover trim: rotor %d would need negative thrust "
+                                 "(W = -%.6g rad^2/s^2)",
+                            i + 1, (double)t->omega_rad_s[i] * (double)t->omega_rad_s[i]);
+    }
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        if (t->omega_rad_s[i] > p->omega_max_rad_s)
+            return cli_fail(CMD, "no hover trim: rotor %d would need %.6g rad/s, above "
+                                 "omega_max_rad_s %.6g",
+                            i + 1, (double)t->omega_rad_s[i], (double)p->omega_max_rad_s);
+    return cli_fail(CMD, "no hover trim: the model's check failed at speeds %.9g %.9g %.9g %.9g "
+                         "rad/s (max |dv/dt| %.3g m/s^2, max |d rate/dt| %.3g rad/s^2)",
+                    (double)t->omega_rad_s[0], (double)t->omega_rad_s[1],
+                    (double)t->omega_rad_s[2], (double)t->omega_rad_s[3], t->accel_m_s2,
+                    t->ang_accel_rad_s2);
+}
+
+/* The first non-finite entry of l (f0, A, B), as "A[vy][theta]", or NULL. */
+static const char *non_finite(const qs_lin *l, char *buf, size_t n)
+{
+    for (size_t i = 0; i < QS_LIN_NX; i++) {
+        const char *row = qs_lin_state_name(l->model, i);
+        if (!isfinite(l->f0[i])) {
+            snprintf(buf, n, "f0[%s]", row);
+            return buf;
+        }
+        for (size_t j = 0; j < QS_LIN_NX; j++)
+            if (!isfinite(l->a[i][j])) {
+                snprintf(buf, n, "A[%s][%s]", row, qs_lin_state_name(l->model, j));
+                return buf;
+            }
+        for (size_t j = 0; j < l->nu; j++)
+            if (!isfinite(l->b[i][j])) {
+                snprintf(buf, n, "B[%s][%s]", row, qs_lin_input_name(l->inputs, j));
+                return buf;
+            }
+    }
+    return NULL;
+}
+
 int cmd_lin(int argc, char **argv)
 {
     lin_args a;
@@ -217,12 +267,7 @@ int cmd_lin(int argc, char **argv)
     bool use_trim = a.omega == NULL;
     if (use_trim) {
         if (trim_err != QS_OK)
-            return cli_fail(CMD, "no hover trim for this vehicle: rotor speeds %.6g, %.6g, %.6g, "
-                                 "%.6g rad/s (omega_max_rad_s %.6g; negative: a rotor would "
-                                 "need negative thrust)",
-                            (double)trim.omega_rad_s[0], (double)trim.omega_rad_s[1],
-                            (double)trim.omega_rad_s[2], (double)trim.omega_rad_s[3],
-                            (double)p.omega_max_rad_s);
+            return trim_failure(trim_err, &trim, &p);
         for (int i = 0; i < QS_ROTOR_COUNT; i++)
             ic[QS_IC_ROTOR1 + i] = trim.omega_rad_s[i];
     } else {
@@ -237,6 +282,12 @@ int cmd_lin(int argc, char **argv)
         err = qs_lin_numeric(&v, kind, &check);
     if (err != QS_OK)
         return cli_fail_runtime(CMD, "linearisation failed: %s", qs_strerror(err));
+    char where[64];
+    if (non_finite(&lin, where, sizeof where) != NULL ||
+        (analytic && non_finite(&check, where, sizeof where) != NULL))
+        return cli_fail(CMD, "the model is not finite at this operating point (%s); see --ic "
+                             "and --omega",
+                        where);
 
     /* The numeric Jacobian's round-off (~eps^(2/3) of the entries: 4e-11 double, 2e-5
        float) sets the tolerances of what is computed from it. The eigenvalue grouping takes

@@ -5,7 +5,8 @@
  *   U1 = M g,  U2 = U3 = U4 = 0
  * and nothing else: the rotor momentum terms (Jr w times a rate) vanish with the rates. With
  * the mixer's U = Mx W, W_i = Omega_i^2 (qs/mixer.h), that is the 4 x 4 linear system
- * Mx W = (M g, 0, 0, 0), solved in double by Gaussian elimination with partial pivoting,
+ * Mx W = (M g, 0, 0, 0), solved in double (its minimum-norm solution, so that a frame without
+ * yaw drag, d = 0, whose yaw row is zero, gets the most even of its many trims),
  * Omega_i = sqrt(W_i). For a frame whose rotors all have the same b at (+-l, +-l) this is
  * sqrt(M g / (4 b)) on every rotor (qs_params_hover_omega_rad_s); unequal b_i or arms give
  * unequal speeds, unequal d_i a yaw balance with unequal speeds.
@@ -36,10 +37,11 @@ typedef struct qs_trim {
  * the check allows the round-off of the model's sums, 64 times the unit round-off of the
  * largest term cancelled.
  *
- * Returns QS_OK, QS_ERR_ARG (NULL), or QS_ERR_TRIM when a rotor would need W_i <= 0 or
- * Omega_i > omega_max_rad_s, or when the check fails. out is filled in every case but
- * QS_ERR_ARG (omega_rad_s = the solution, negative W given as -sqrt(-W)), so a caller can say
- * which rotor and by how much.
+ * Returns QS_OK, QS_ERR_ARG (NULL, or v not initialised), QS_ERR_GEOMETRY when the mix's
+ * thrust, roll and pitch rows are dependent (no trim; out's speeds 0, its accelerations
+ * infinite), or QS_ERR_TRIM when a rotor would need W_i <= 0 or Omega_i > omega_max_rad_s,
+ * or when the check fails. out is filled in every case but QS_ERR_ARG (omega_rad_s = the
+ * solution, negative W given as -sqrt(-W)), so a caller can say which rotor and by how much.
  */
 qs_err qs_trim_hover(const qs_vehicle *v, const qs_params *p, qs_trim *out);
 
