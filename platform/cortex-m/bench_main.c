@@ -38,26 +38,6 @@ void cm_fault(void)
     cm_semihost_exit(0);
 }
 
-static char *put_str(char *p, const char *s)
-{
-    while (*s)
-        *p++ = *s++;
-    return p;
-}
-
-static char *put_u32(char *p, uint32_t x)
-{
-    char tmp[10];
-    int n = 0;
-    do {
-        tmp[n++] = (char)('0' + x % 10u);
-        x /= 10u;
-    } while (x != 0);
-    while (n > 0)
-        *p++ = tmp[--n];
-    return p;
-}
-
 /* n iterations of two instructions (subs, bne): 2 n + 1 instructions with the mov. */
 static uint32_t calibrate(void)
 {
@@ -112,11 +92,11 @@ static uint32_t measure(bool busy)
 static void report(const char *name, uint32_t ticks)
 {
     const uint32_t per_step = (ticks * INSTR_PER_TICK + STEPS / 2u) / STEPS;
-    char *p = put_str(buf, "instructions_per_step " CM_PRESET " ");
-    p = put_str(p, name);
-    p = put_str(p, " " QS_SCALAR_NAME " ");
-    p = put_u32(p, per_step);
-    p = put_str(p, "\n");
+    char *p = cm_put_str(buf, "instructions_per_step " CM_PRESET " ");
+    p = cm_put_str(p, name);
+    p = cm_put_str(p, " " QS_SCALAR_NAME " ");
+    p = cm_put_u32(p, per_step);
+    p = cm_put_str(p, "\n");
     *p = '\0';
     cm_semihost_write0(buf);
 }
@@ -127,16 +107,16 @@ int main(void)
     const uint32_t ticks = calibrate();
     /* instructions per tick in hundredths */
     const uint32_t ipt100 = (uint32_t)(((uint64_t)(2u * CAL_ITER + 1u) * 100u + ticks / 2u) / ticks);
-    char *p = put_str(buf, "calibration loop_instructions ");
-    p = put_u32(p, 2u * CAL_ITER + 1u);
-    p = put_str(p, " systick_ticks ");
-    p = put_u32(p, ticks);
-    p = put_str(p, " instructions_per_tick ");
-    p = put_u32(p, ipt100 / 100u);
+    char *p = cm_put_str(buf, "calibration loop_instructions ");
+    p = cm_put_u32(p, 2u * CAL_ITER + 1u);
+    p = cm_put_str(p, " systick_ticks ");
+    p = cm_put_u32(p, ticks);
+    p = cm_put_str(p, " instructions_per_tick ");
+    p = cm_put_u32(p, ipt100 / 100u);
     *p++ = '.';
     *p++ = (char)('0' + ipt100 / 10u % 10u);
     *p++ = (char)('0' + ipt100 % 10u);
-    p = put_str(p, "\n");
+    p = cm_put_str(p, "\n");
     *p = '\0';
     cm_semihost_write0(buf);
     if (ipt100 < INSTR_PER_TICK * 100u - 10u || ipt100 > INSTR_PER_TICK * 100u + 10u) {

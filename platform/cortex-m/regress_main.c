@@ -36,19 +36,6 @@ static int tick(void *context)
     return regress_step(context) ? 0 : 1;
 }
 
-static char *put_u32(char *p, uint32_t v)
-{
-    char tmp[10];
-    int n = 0;
-    do {
-        tmp[n++] = (char)('0' + v % 10u);
-        v /= 10u;
-    } while (v != 0);
-    while (n > 0)
-        *p++ = tmp[--n];
-    return p;
-}
-
 int main(void)
 {
     cm_loop_start(&loop, CM_CPU_HZ, RATE_HZ);
@@ -63,19 +50,12 @@ int main(void)
         regress_line(&run, line);
         cm_semihost_write0(line);
     }
-    char *p = line;
-    const char head[] = "# " CM_PRESET " sizeof(qs_vehicle) ";
-    for (const char *s = head; *s; s++)
-        *p++ = *s;
-    p = put_u32(p, (uint32_t)sizeof(qs_vehicle));
-    const char mid[] = " ticks ";
-    for (const char *s = mid; *s; s++)
-        *p++ = *s;
-    p = put_u32(p, loop.served);
-    const char tail[] = " overruns ";
-    for (const char *s = tail; *s; s++)
-        *p++ = *s;
-    p = put_u32(p, loop.overruns);
+    char *p = cm_put_str(line, "# " CM_PRESET " sizeof(qs_vehicle) ");
+    p = cm_put_u32(p, (uint32_t)sizeof(qs_vehicle));
+    p = cm_put_str(p, " ticks ");
+    p = cm_put_u32(p, loop.served);
+    p = cm_put_str(p, " overruns ");
+    p = cm_put_u32(p, loop.overruns);
     *p++ = '\n';
     *p = '\0';
     cm_semihost_write0(line);

@@ -28,3 +28,23 @@ void cm_semihost_exit(int ok)
     for (;;) {
     }
 }
+
+char *cm_put_str(char *p, const char *s)
+{
+    while (*s)
+        *p++ = *s++;
+    return p;
+}
+
+char *cm_put_u32(char *p, uint32_t x)
+{
+    char tmp[10];
+    int n = 0;
+    do {
+        tmp[n++] = (char)('0' + x % 10u);
+        x /= 10u;
+    } while (x != 0);
+    while (n > 0)
+        *p++ = tmp[--n];
+    return p;
+}
