@@ -27,6 +27,7 @@ const char *qs_strerror(int code)
         return "gives a thrust-to-weight ratio at omega_max_rad_s above 100 (at standard gravity)";
     case QS_ERR_DIVERGED: return "the state diverged (not finite, or beyond 1e9 in SI units)";
     case QS_ERR_SPIN: return "must be +1 (counter-clockwise from above) or -1 (clockwise)";
+    case QS_ERR_NOT_WHOLE: return "must be a whole number";
     }
     return "unknown error";
 }

@@ -48,6 +48,45 @@ const qs_param_key qs_param_keys[QS_PARAM_KEY_COUNT] = {
     KEY(baro_bias_pa, "barometer bias", -1e4, 1e4),
     KEY(baro_noise_pa, "barometer white noise, standard deviation per sample", 0.0, 1e4),
     KEY(rate_max_rad_s, "envelope: largest body rate |w| the step-size check holds", 0.1, 200.0),
+    KEY(rotor_drag_n_s2_m, "rigid: rotor drag per rotor, in-plane F = -c Omega v_air", 0.0, 0.1),
+    KEY(drag_quad_x_n_s2_m2, "rigid: quadratic body drag along body x, F = -c |v_air| v_air", 0.0, 100.0),
+    KEY(drag_quad_y_n_s2_m2, "rigid: quadratic body drag along body y", 0.0, 100.0),
+    KEY(drag_quad_z_n_s2_m2, "rigid: quadratic body drag along body z", 0.0, 100.0),
+    KEY(wind_x_m_s, "rigid: mean wind (velocity of the air), world x", -50.0, 50.0),
+    KEY(wind_y_m_s, "rigid: mean wind, world y", -50.0, 50.0),
+    KEY(wind_z_m_s, "rigid: mean wind, world z (up)", -20.0, 20.0),
+    KEY(turb_sigma_u_m_s, "rigid: Dryden turbulence intensity along the mean wind", 0.0, 20.0),
+    KEY(turb_sigma_v_m_s, "rigid: Dryden turbulence intensity across it", 0.0, 20.0),
+    KEY(turb_sigma_w_m_s, "rigid: Dryden turbulence intensity, vertical", 0.0, 20.0),
+    KEY(turb_alt_m, "rigid: altitude of the turbulence scale lengths (MIL-F-8785C)", 0.5, 304.8),
+    KEY(ground_effect_radius_m, "rigid: rotor radius for ground effect (0 = off)", 0.0, 2.0),
+    KEY(gyro_range_rad_s, "gyro range, clipped per axis (0 = none)", 0.0, 200.0),
+    KEY(accel_range_m_s2, "accelerometer range, clipped per axis (0 = none)", 0.0, 2000.0),
+    KEY(gyro_noise_density_rad_s_rthz, "gyro white noise density", 0.0, 1.0),
+    KEY(gyro_bias_walk_rad_s2_rthz, "gyro bias random walk", 0.0, 1.0),
+    KEY(accel_noise_density_m_s2_rthz, "accelerometer white noise density", 0.0, 10.0),
+    KEY(accel_bias_walk_m_s3_rthz, "accelerometer bias random walk", 0.0, 10.0),
+    KEY(vib_accel_m_s2_per_rad2_s2, "accelerometer vibration per rotor, amplitude k Omega^2", 0.0, 1e-3),
+    KEY(vib_gyro_rad_s_per_rad2_s2, "gyro vibration per rotor, amplitude k Omega^2", 0.0, 1e-4),
+    KEY(imu_rate_hz, "IMU sample rate (0 = every physics step)", 0.0, 1e5),
+    KEY(imu_decimation, "IMU samples averaged per output (0 or 1 = none)", 0.0, 64.0),
+    KEY(mag_strength_t, "magnetometer: Earth field strength at home", 0.0, 1e-3),
+    KEY(mag_declination_rad, "magnetometer: declination, east of true north", -3.1415927, 3.1415927),
+    KEY(mag_inclination_rad, "magnetometer: inclination, below the horizontal", -1.5707964, 1.5707964),
+    KEY(mag_bias_x_t, "magnetometer bias (hard iron), body x", -1e-3, 1e-3),
+    KEY(mag_bias_y_t, "magnetometer bias, body y", -1e-3, 1e-3),
+    KEY(mag_bias_z_t, "magnetometer bias, body z", -1e-3, 1e-3),
+    KEY(mag_noise_t, "magnetometer white noise, standard deviation per sample", 0.0, 1e-3),
+    KEY(gps_rate_hz, "GPS fixes per second (0 = every physics step)", 0.0, 100.0),
+    KEY(gps_latency_s, "GPS latency: a fix is reported this long after it is taken", 0.0, 1.0),
+    KEY(gps_pos_noise_m, "GPS horizontal position noise per axis, per fix", 0.0, 100.0),
+    KEY(gps_alt_noise_m, "GPS vertical position noise, per fix", 0.0, 100.0),
+    KEY(gps_vel_noise_m_s, "GPS velocity noise per axis, per fix", 0.0, 10.0),
+    KEY(battery_cells, "battery: LiPo cells in series (0 = no voltage)", 0.0, 14.0),
+    KEY(battery_capacity_ah, "battery: capacity (0 = ideal supply)", 0.0, 1000.0),
+    KEY(battery_resistance_ohm, "battery: internal resistance of the pack", 0.0, 10.0),
+    KEY(battery_soc, "battery: state of charge at t = 0", 0.0, 1.0),
+    KEY(motor_efficiency, "battery: motor and ESC efficiency, shaft / electrical power", 0.05, 1.0),
 #define ROTOR_KEYS(i, n)                                                                          \
     { "rotor" #n "_x_m", offsetof(qs_params, rotor_x_m[i]), "rotor " #n ": position x (forward)", \
       -5.0, 5.0 },                                                                                \
@@ -169,6 +208,23 @@ qs_err qs_params_validate(const qs_params *p, bool strict, qs_params_report *rep
             if (first == QS_OK)
                 first = QS_ERR_SPIN;
         }
+    }
+    /* Counts are whole numbers. */
+    const struct { qs_scalar v; const char *key; } whole[] = {
+        { p->battery_cells, "battery_cells" }, { p->imu_decimation, "imu_decimation" } };
+    for (size_t i = 0; i < sizeof whole / sizeof whole[0]; i++) {
+        if (whole[i].v != (qs_scalar)(int)whole[i].v) {
+            (void)report(rep, QS_ERR_NOT_WHOLE, whole[i].key, false);
+            if (first == QS_OK)
+                first = QS_ERR_NOT_WHOLE;
+        }
+    }
+    /* The GPS holds the fixes still in flight (qs/sensors.h): latency x rate of them. */
+    if (p->gps_rate_hz > 0 && (double)p->gps_latency_s * (double)p->gps_rate_hz > QS_GPS_MAX_IN_FLIGHT) {
+        report_value(rep, QS_ERR_RANGE, "gps_latency_s", (double)p->gps_latency_s, 0.0,
+                     QS_GPS_MAX_IN_FLIGHT / (double)p->gps_rate_hz);
+        if (first == QS_OK)
+            first = QS_ERR_RANGE;
     }
     if (p->omega_idle_rad_s >= p->omega_max_rad_s) {
         (void)report(rep, QS_ERR_IDLE_GE_MAX, "omega_idle_rad_s", false);

@@ -3,9 +3,11 @@
  * where a value was derived rather than copied. Positions are body frame from the centre
  * of mass: x forward, y left, z up (a simulator's FLU body frame, as Gazebo's). Rotor i is
  * motor i + 1 in the numbering of the flight stack the vehicle flies with, so the CSV's
- * omega columns and a bridge's motor outputs line up with that stack's. Sensors are ideal
- * and there is no drag (the physical effects are the next step); the ground contact is
- * derived from the mass (ground_stiffness_n_m = ground_damping_n_s_m = 0).
+ * omega columns and a bridge's motor outputs line up with that stack's. The ground contact
+ * is derived from the mass (ground_stiffness_n_m = ground_damping_n_s_m = 0). Of the
+ * physical effects (README "Effects") a preset carries what its source gives (the rotor
+ * drag of the Gazebo models and of RotorPy's Crazyflie); the rest is off or ideal: still
+ * air, ideal sensors, an ideal supply (battery_cells only sets the voltage reported).
  */
 #include "qs/params.h"
 
@@ -16,6 +18,14 @@
 
 /* 2000 deg/s: a flight stack's usual top rate, the envelope the step is checked for. */
 #define RATE_MAX QS_K(34.9)
+
+/* What every preset shares of the effects: a round-valued Earth field (50 uT, 60 deg down,
+   no declination: set a site's own from a geomagnetic model), MIL-F-8785C scale lengths
+   for 10 m, a full pack, and an estimated motor and ESC efficiency. */
+#define EFFECTS_COMMON                                                                   \
+    .turb_alt_m = QS_K(10.0), .mag_strength_t = QS_K(5e-5),                              \
+    .mag_inclination_rad = QS_K(1.0471975511965976), .battery_soc = QS_K(1.0),           \
+    .motor_efficiency = QS_K(0.75)
 
 const qs_params qs_preset_paper_table1 = {
     /* Table 1 in SI units; d and g are not in the paper (README, "The paper model"). */
@@ -45,6 +55,7 @@ const qs_params qs_preset_paper_table1 = {
     /* Not 2000 deg/s: this Iz makes the Euler coupling ring at about 90 |w| rad/s (README
        "Reliability"), and RK4 at the default dt = 1 ms follows that only up to ~28 rad/s. */
     .rate_max_rad_s = QS_K(25.0),
+    EFFECTS_COMMON,
     /* Eq. (4)'s layout: 1 front-left ccw, 2 rear-left cw, 3 rear-right ccw, 4 front-right
        cw, at (+-l, +-l). */
     .rotor_x_m = R4(0.209275, -0.209275, -0.209275, 0.209275),
@@ -84,6 +95,9 @@ const qs_params qs_preset_x500 = {
     .gear_z_m = QS_K(0.2288691),
     .ground_friction = QS_K(0.5),
     .rate_max_rad_s = RATE_MAX,
+    EFFECTS_COMMON,
+    .rotor_drag_n_s2_m = QS_K(8.06428e-05), /* model.sdf rotorDragCoefficient */
+    .battery_cells = QS_K(4.0),
     .rotor_x_m = R4(0.174, -0.174, 0.174, -0.174),
     .rotor_y_m = R4(-0.174, 0.174, 0.174, -0.174),
     .rotor_z_m = SAME4(0.0581309),
@@ -124,6 +138,9 @@ const qs_params qs_preset_iris = {
     .gear_z_m = QS_K(0.0558774),
     .ground_friction = QS_K(0.5),
     .rate_max_rad_s = RATE_MAX,
+    EFFECTS_COMMON,
+    .rotor_drag_n_s2_m = QS_K(0.000175), /* iris.sdf.jinja rotorDragCoefficient */
+    .battery_cells = QS_K(3.0),
     .rotor_x_m = R4(0.1295161, -0.1304839, 0.1295161, -0.1304839),
     .rotor_y_m = R4(-0.22, 0.20, 0.22, -0.20),
     .rotor_z_m = SAME4(0.0221226),
@@ -163,6 +180,9 @@ const qs_params qs_preset_crazyflie = {
     .gear_z_m = QS_K(0.015),
     .ground_friction = QS_K(0.5),
     .rate_max_rad_s = RATE_MAX,
+    EFFECTS_COMMON,
+    .rotor_drag_n_s2_m = QS_K(1.02506e-6), /* RotorPy's k_d (Foerster 2015) */
+    .battery_cells = QS_K(1.0),
     .rotor_x_m = R4(0.0325269, -0.0325269, -0.0325269, 0.0325269),
     .rotor_y_m = R4(-0.0325269, -0.0325269, 0.0325269, 0.0325269),
     .rotor_z_m = SAME4(0.005),
@@ -202,6 +222,8 @@ const qs_params qs_preset_quad_5inch = {
     .gear_z_m = QS_K(0.015),
     .ground_friction = QS_K(0.5),
     .rate_max_rad_s = RATE_MAX,
+    EFFECTS_COMMON,
+    .battery_cells = QS_K(6.0),
     .rotor_x_m = R4(-0.0788424, 0.0788424, -0.0788424, 0.0788424),
     .rotor_y_m = R4(-0.0788424, -0.0788424, 0.0788424, 0.0788424),
     .rotor_z_m = SAME4(0.005),

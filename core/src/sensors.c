@@ -40,27 +40,10 @@ void qs_sensors_init(qs_sensors *s, const qs_params *p, uint64_t seed)
 
 /* Pairs per step: gyro x,y | gyro z, accel x | accel y,z | baro (one of two used). */
 #define PAIRS_PER_STEP 4u
-/* Attempts of the polar method before giving up (each succeeds with p = pi/4; 64 failures
-   in a row have probability 1e-43, and even then the result is a defined 0, 0). */
-#define POLAR_TRIES 64
-
 void qs_sensors_gauss2(uint64_t seed, uint64_t step, unsigned pair, double out[2])
 {
     /* A sub-seed per (step, pair), then that stream's values for the attempts. */
-    const uint64_t sub = qs_rng_at(seed, step * PAIRS_PER_STEP + pair);
-    for (uint64_t k = 0; k < POLAR_TRIES; k++) {
-        const double u = 2.0 * qs_rng_unit(qs_rng_at(sub, 2 * k)) - 1.0;
-        const double v = 2.0 * qs_rng_unit(qs_rng_at(sub, 2 * k + 1)) - 1.0;
-        const double r2 = u * u + v * v;
-        if (r2 >= 1.0 || r2 == 0.0)
-            continue;
-        /* sqrt is correctly rounded (IEEE 754), so libm's is as portable as our own. */
-        const double f = sqrt(-2.0 * qs_log(r2) / r2);
-        out[0] = u * f;
-        out[1] = v * f;
-        return;
-    }
-    out[0] = out[1] = 0.0;
+    qs_rng_gauss2(qs_rng_at(seed, step * PAIRS_PER_STEP + pair), out);
 }
 
 void qs_sensors_sample(const qs_sensors *s, uint64_t step, const qs_scalar rate_rad_s[3],

@@ -245,7 +245,9 @@ static void test_keys_and_derived(void)
     QS_CHECK_INT(qs_params_key_index("thrust_expo"), 13);
     QS_CHECK_INT(qs_params_key_index("baro_noise_pa"), 39);
     QS_CHECK_INT(qs_params_key_index("rate_max_rad_s"), 40);
-    QS_CHECK_INT(qs_params_key_index("rotor1_x_m"), 41);
+    QS_CHECK_INT(qs_params_key_index("rotor_drag_n_s2_m"), 41);
+    QS_CHECK_INT(qs_params_key_index("motor_efficiency"), 79);
+    QS_CHECK_INT(qs_params_key_index("rotor1_x_m"), 80);
     QS_CHECK_INT(qs_params_key_index("rotor4_inertia_kg_m2"), QS_PARAM_KEY_COUNT - 1);
     QS_CHECK_INT(qs_params_key_index("mass"), -1);
     qs_params p = base();

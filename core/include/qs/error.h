@@ -25,7 +25,8 @@ typedef enum qs_err {
     QS_ERR_THRUST_TO_WEIGHT = -16, /* thrust-to-weight at omega_max above the envelope's 100 */
     QS_ERR_DIVERGED = -17,        /* the divergence guard tripped: a state not finite or beyond
                                      QS_GUARD_BOUND (qs/vehicle.h) */
-    QS_ERR_SPIN = -18             /* a rotor's spin must be +1 or -1 */
+    QS_ERR_SPIN = -18,            /* a rotor's spin must be +1 or -1 */
+    QS_ERR_NOT_WHOLE = -19        /* a count (cells, samples) must be a whole number */
 } qs_err;
 
 /* Short English description of code, never NULL ("unknown error" for other values). */

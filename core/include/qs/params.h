@@ -59,6 +59,45 @@ typedef struct qs_params {
        above it are refused and a run that exceeds it is told so. */
     qs_scalar rate_max_rad_s;
 
+    /* Physical effects (README "Effects"); each off or ideal at 0 unless said. */
+    /* Aerodynamics (rigid model, qs/model_rigid.h), against the air velocity
+       v_air = v - wind (world) seen in the body frame. */
+    qs_scalar rotor_drag_n_s2_m;    /* per rotor: F = -c Omega_i v_air,i in the rotor plane */
+    qs_scalar drag_quad_x_n_s2_m2, drag_quad_y_n_s2_m2, drag_quad_z_n_s2_m2; /* F_b = -c |v_air| v_air */
+    qs_scalar wind_x_m_s, wind_y_m_s, wind_z_m_s; /* mean wind: the air's velocity, world */
+    qs_scalar turb_sigma_u_m_s, turb_sigma_v_m_s, turb_sigma_w_m_s; /* Dryden intensities */
+    qs_scalar turb_alt_m;           /* altitude of the MIL-F-8785C scale lengths, > 0 */
+    qs_scalar ground_effect_radius_m; /* rotor radius R of Cheeseman-Bennett; 0 = off */
+
+    /* IMU realism (qs/sensors.h). */
+    qs_scalar gyro_range_rad_s;     /* clipping per axis, 0 = none */
+    qs_scalar accel_range_m_s2;     /* clipping per axis, 0 = none */
+    qs_scalar gyro_noise_density_rad_s_rthz;  /* white noise N, rad/s/sqrt(Hz) */
+    qs_scalar gyro_bias_walk_rad_s2_rthz;     /* bias random walk K, rad/s^2/sqrt(Hz) */
+    qs_scalar accel_noise_density_m_s2_rthz;  /* m/s^2/sqrt(Hz) */
+    qs_scalar accel_bias_walk_m_s3_rthz;      /* m/s^3/sqrt(Hz) */
+    qs_scalar vib_accel_m_s2_per_rad2_s2;     /* rotor imbalance: amplitude k Omega_i^2 */
+    qs_scalar vib_gyro_rad_s_per_rad2_s2;
+    qs_scalar imu_rate_hz;          /* IMU sample rate, 0 = every physics step */
+    qs_scalar imu_decimation;       /* samples averaged per output, whole, 0 or 1 = none */
+    qs_scalar mag_strength_t;       /* Earth field at home, T */
+    qs_scalar mag_declination_rad;  /* east of true north */
+    qs_scalar mag_inclination_rad;  /* below the horizontal */
+    qs_scalar mag_bias_x_t, mag_bias_y_t, mag_bias_z_t; /* hard iron, body */
+    qs_scalar mag_noise_t;          /* white noise per sample */
+    qs_scalar gps_rate_hz;          /* fixes per second, 0 = every physics step */
+    qs_scalar gps_latency_s;        /* a fix is reported this long after it is taken */
+    qs_scalar gps_pos_noise_m;      /* horizontal, per axis, per fix */
+    qs_scalar gps_alt_noise_m;
+    qs_scalar gps_vel_noise_m_s;    /* per axis, per fix */
+
+    /* Battery (qs/battery.h); battery_capacity_ah 0 = an ideal supply. */
+    qs_scalar battery_cells;        /* LiPo cells in series, whole; 0 = no voltage reported */
+    qs_scalar battery_capacity_ah;
+    qs_scalar battery_resistance_ohm; /* pack internal resistance */
+    qs_scalar battery_soc;          /* state of charge at t = 0, 0..1 */
+    qs_scalar motor_efficiency;     /* shaft power / electrical power, > 0 */
+
     /*
      * The rotor table: rotor i is motor i + 1 of the set's own numbering (a preset follows
      * its flight stack's). Body frame from the centre of mass: x forward, y left, z up.
@@ -88,7 +127,7 @@ typedef struct qs_param_key {
     double min, max;     /* envelope, inclusive; min > 0 means the value must be > 0 */
 } qs_param_key;
 
-#define QS_PARAM_KEY_COUNT 69
+#define QS_PARAM_KEY_COUNT 108
 extern const qs_param_key qs_param_keys[QS_PARAM_KEY_COUNT];
 
 /* Field of p named by key k (k < QS_PARAM_KEY_COUNT). */
@@ -131,6 +170,9 @@ typedef struct qs_params_report {
     size_t count;     /* entries used in items */
     size_t errors;    /* entries with warning == false */
 } qs_params_report;
+
+/* Largest number of GPS fixes in flight (gps_latency_s x gps_rate_hz) the GPS holds. */
+#define QS_GPS_MAX_IN_FLIGHT 30.0
 
 /* Largest thrust-to-weight ratio at omega_max (at standard gravity) the envelope takes. */
 #define QS_PARAMS_MAX_THRUST_TO_WEIGHT 100.0
