@@ -1,12 +1,36 @@
 /*
- * Sensor models on top of a model's true state: gyro, accelerometer, barometer, each with
- * a constant bias per axis and white Gaussian noise from the project's own generator
- * (qs/rng.h). A sample is a pure function of (seed, step number, true values): the same
- * seed gives the same bits on every platform and whichever steps are looked at.
+ * Sensor models on top of a model's true state: gyro, accelerometer, barometer,
+ * magnetometer and GPS. Two layers:
+ *
+ * The plain sample (qs_sensors_sample): a constant bias per axis and white Gaussian noise
+ * per sample from the project's own generator (qs/rng.h), a pure function of (seed, step
+ * number, true values): the same seed gives the same bits on every platform and whichever
+ * steps are looked at.
  *
  *   gyro  = w_b + bias + n,           n ~ N(0, gyro_noise^2) per axis
  *   accel = f_b + bias + n            f_b: specific force, body frame (+g up at rest)
  *   baro  = p_ISA(baro_alt0 + z) + bias + n
+ *
+ * IMU realism (README "Effects"), stateful and advanced once per physics step by
+ * qs_sensors_update, on when any of its keys is set (else the plain sample is all there is,
+ * at no cost):
+ *   - the IMU samples at imu_rate_hz (instants k / rate on the physics step's grid: the
+ *     first step at or after each; 0 = every step) and outputs the mean of each
+ *     imu_decimation samples (an output data rate of rate / decimation), held between;
+ *   - white noise as a density N: sigma = N sqrt(imu_rate) per sample, on top of the
+ *     plain per-sample noise (independent, variances add);
+ *   - bias random walk K: b_k+1 = b_k + K sqrt(1 / imu_rate) n_k, from the plain bias
+ *     (Allan deviation: N / sqrt(tau) and K sqrt(tau / 3), as Gazebo's and PX4's IMU);
+ *   - vibration: each rotor's imbalance, a vector rotating with the rotor in the body x-y
+ *     plane, k Omega_i^2 (cos phi_i, s_i sin phi_i, 0), phi_i = integral of Omega_i dt
+ *     (integrated per step), on the accelerometer (vib_accel) and the gyro (vib_gyro);
+ *   - clipping at +-range per axis (0 = none), last, each clipped sample counted;
+ *   - magnetometer: the home's field B_w (world x north, y west, z up: (B cos I cos D,
+ *     -B cos I sin D, -B sin I)), B_b = R^T B_w + bias + noise, sampled with the IMU;
+ *   - GPS: position and velocity (world) at gps_rate_hz (0 = every step), each fix with
+ *     white noise (horizontal per axis, vertical, velocity per axis) and reported
+ *     gps_latency_s after it was taken (rounded to whole steps; up to QS_GPS_MAX_IN_FLIGHT
+ *     fixes in flight). Before the first fix is due the reading is the first fix's truth.
  *
  * ISA (ICAO standard atmosphere), geopotential altitude h in m:
  *   h <= 11 km: p = 101325 (1 - 0.0065 h / 288.15)^(g0 / (R 0.0065)),  g0 / (R L) = 5.25588
@@ -22,24 +46,101 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "qs/error.h"
 #include "qs/params.h"
 #include "qs/scalar.h"
 
+
+/* The true values a sample is made of, at one step (qs_vehicle_truth fills it). */
+typedef struct qs_sensor_truth {
+    uint64_t step;               /* the vehicle's step count */
+    qs_scalar rate_rad_s[3];     /* body rate */
+    qs_scalar specific_force_m_s2[3]; /* body frame */
+    qs_scalar pos_m[3];          /* world */
+    qs_scalar vel_m_s[3];        /* world */
+    qs_scalar quat[4];           /* body -> world, w x y z */
+    qs_scalar omega_rad_s[4];    /* rotor speeds */
+    int8_t spin[4];              /* rotor spins, +1 ccw from above */
+} qs_sensor_truth;
+
+/* One GPS fix. */
+typedef struct qs_gps_fix {
+    qs_scalar pos_m[3];          /* world */
+    qs_scalar vel_m_s[3];        /* world */
+    uint64_t due_step;           /* reported from this step on */
+} qs_gps_fix;
+
+#define QS_GPS_FIXES 32          /* > QS_GPS_MAX_IN_FLIGHT + 1 */
+
 typedef struct qs_sensors {
+    /* configuration */
     uint64_t seed;
     qs_scalar gyro_bias_rad_s[3], accel_bias_m_s2[3], baro_bias_pa;
     double gyro_noise_rad_s, accel_noise_m_s2, baro_noise_pa; /* standard deviations */
     double baro_alt0_m;
+    bool realism;                /* any IMU realism, magnetometer noise or GPS effect on */
+    double dt_s;                 /* physics step */
+    double imu_rate_hz;          /* effective: 1 / dt when 0 */
+    uint32_t decimation;         /* >= 1 */
+    double gyro_white_rad_s, accel_white_m_s2;   /* density noise per sample */
+    double gyro_walk_rad_s, accel_walk_m_s2;     /* walk step per sample */
+    double vib_accel, vib_gyro;  /* k, per (rad/s)^2 */
+    qs_scalar gyro_range_rad_s, accel_range_m_s2; /* 0 = none */
+    qs_scalar mag_field_w_t[3];  /* world */
+    qs_scalar mag_bias_t[3];
+    double mag_noise_t;
+    double gps_rate_hz;          /* effective: 1 / dt when 0 */
+    uint64_t gps_latency_steps;
+    double gps_pos_noise_m, gps_alt_noise_m, gps_vel_noise_m_s;
+    /* state (qs_sensors_update) */
+    uint64_t imu_samples;        /* IMU samples taken */
+    uint64_t gps_fixes;          /* GPS fixes taken */
+    double gyro_walk_bias_rad_s[3], accel_walk_bias_m_s2[3]; /* the walks' part of the bias */
+    double vib_phase_rad[4];     /* phi_i, in [0, 2 pi) */
+    double acc_gyro[3], acc_accel[3], acc_mag[3]; /* decimation sums */
+    uint32_t acc_count;
+    qs_scalar out_gyro_rad_s[3], out_accel_m_s2[3], out_mag_t[3]; /* held output */
+    bool have_output;
+    qs_gps_fix gps[QS_GPS_FIXES]; /* ring of fixes in flight */
+    uint32_t gps_head, gps_count;
+    qs_gps_fix gps_out;          /* the fix reported now */
+    bool have_gps;
+    uint32_t gyro_clipped, accel_clipped; /* samples clipped (per axis and sample) */
 } qs_sensors;
 
 typedef struct qs_sensor_sample {
     qs_scalar gyro_rad_s[3];  /* body rate, rad/s */
     qs_scalar accel_m_s2[3];  /* specific force, body frame, m/s^2 */
     qs_scalar baro_pa;        /* static pressure, Pa */
+    qs_scalar mag_t[3];       /* magnetic field, body frame, T */
+    qs_scalar gps_pos_m[3];   /* GPS position, world, m */
+    qs_scalar gps_vel_m_s[3]; /* GPS velocity, world, m/s */
 } qs_sensor_sample;
 
-/* From validated p (biases, noise, baro_alt0_m) and a seed. */
+/* From validated p (biases, noise, baro_alt0_m) and a seed: the plain sample only (the
+   realism keys are not looked at). */
 void qs_sensors_init(qs_sensors *s, const qs_params *p, uint64_t seed);
+
+/*
+ * The full set from validated p, seed and the physics step dt_s (> 0): plain sample plus
+ * the realism above. QS_ERR_ARG for NULL or dt_s <= 0; QS_ERR_RANGE when imu_rate_hz or
+ * gps_rate_hz is above 1 / dt_s (the physics step cannot sample that fast).
+ */
+qs_err qs_sensors_setup(qs_sensors *s, const qs_params *p, uint64_t seed, qs_scalar dt_s);
+
+/*
+ * Advance the stateful parts to truth t (call once per step, at consecutive steps from
+ * step 0 on; nothing when realism is off).
+ */
+void qs_sensors_update(qs_sensors *s, const qs_sensor_truth *t);
+
+/*
+ * The readings at truth t (the step last updated to): with realism, the held IMU output,
+ * the magnetometer and the reported GPS fix; without, the plain sample of t's step, the
+ * noise-free field and the true position and velocity. The barometer is always the plain
+ * sample of t's step.
+ */
+void qs_sensors_read(const qs_sensors *s, const qs_sensor_truth *t, qs_sensor_sample *out);
 
 /*
  * Sample at step number step from the true body rate, specific force and height z (m,
