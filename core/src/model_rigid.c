@@ -54,7 +54,27 @@ qs_err qs_rigid_init(qs_rigid_model *m, const qs_params *p, const qs_frame *f, b
         m->has_drag = m->has_drag || drag[i] != 0;
         m->has_damp = m->has_damp || damp[i] != 0;
     }
-    m->has_extras = m->has_drag || m->has_damp;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        m->rotor_pos_m[i][0] = f->rotor[i].x_m;
+        m->rotor_pos_m[i][1] = f->rotor[i].y_m;
+        m->rotor_pos_m[i][2] = f->rotor[i].z_m;
+        m->rotor_b_n_s2[i] = f->rotor[i].thrust_coeff_n_s2;
+    }
+    m->rotor_drag_n_s2_m = p->rotor_drag_n_s2_m;
+    m->has_rotor_drag = p->rotor_drag_n_s2_m > 0;
+    const qs_scalar quad[3] = { p->drag_quad_x_n_s2_m2, p->drag_quad_y_n_s2_m2,
+                                p->drag_quad_z_n_s2_m2 };
+    for (int i = 0; i < 3; i++) {
+        m->drag_quad_1_m[i] = quad[i] * m->inv_mass_1_kg;
+        m->has_quad = m->has_quad || quad[i] != 0;
+    }
+    /* Ground effect needs the ground; without it the vehicle flies in free air. */
+    m->has_ge = ground && p->ground_effect_radius_m > 0;
+    const qs_scalar quarter_r = p->ground_effect_radius_m * QS_K(0.25);
+    m->ge_r2_16_m2 = quarter_r * quarter_r;
+    m->ge_h_min_m = p->ground_effect_radius_m * QS_K(0.5);
+    m->has_air = m->has_drag || m->has_quad || m->has_rotor_drag;
+    m->has_extras = m->has_air || m->has_damp || m->has_ge;
 
     m->ground = ground;
     /* Gear corners in the paper's rotor order: front-left, rear-left, rear-right, front-right. */
@@ -197,28 +217,85 @@ static __attribute__((noinline)) void contact_after_step(const qs_rigid_model *m
     c->held = held;
 }
 
-/* Drag (body) as an acceleration in the world frame, added to a_w. */
-static void drag_accel(const qs_rigid_model *m, const qs_scalar *x, qs_scalar r[3][3],
-                       qs_scalar a_w[3])
+/*
+ * The aerodynamic force (as an acceleration, body frame) and torque (body) of the header's
+ * F_aero_b, added to ab and tau; omega: the rotor speeds, r = R(q). Body drag on the air
+ * velocity v_a = R^T (v - wind); each rotor's drag on its hub's air velocity v_a + w x r_i
+ * in the rotor plane, -c_r Omega_i (v_x, v_y, 0) at r_i (Gazebo's rotorDragCoefficient,
+ * after Martin and Salaun 2010); ground effect as extra thrust (g_i - 1) T_i at r_i, with
+ * g_i - 1 = k / (h_i^2 - k), k = (R_r / 4)^2 (Cheeseman and Bennett 1955), the hub height
+ * held at R_r / 2 and above, where the law stops being valid (g <= 4/3).
+ */
+static void aero_body(const qs_rigid_model *m, const qs_scalar *x, const qs_scalar *omega,
+                      qs_scalar r[3][3], qs_scalar ab[3], qs_scalar tau[3])
 {
-    qs_scalar ab[3];
-    for (int j = 0; j < 3; j++)
-        ab[j] = -m->drag_1_s[j] * (r[0][j] * x[QS_RIGID_VX] + r[1][j] * x[QS_RIGID_VY] +
-                                   r[2][j] * x[QS_RIGID_VZ]);
-    for (int i = 0; i < 3; i++)
-        a_w[i] += r[i][0] * ab[0] + r[i][1] * ab[1] + r[i][2] * ab[2];
+    const qs_scalar p = x[QS_RIGID_P], q = x[QS_RIGID_Q], rr = x[QS_RIGID_R];
+    if (m->has_air) {
+        const qs_scalar d[3] = { x[QS_RIGID_VX] - m->wind_w_m_s[0],
+                                 x[QS_RIGID_VY] - m->wind_w_m_s[1],
+                                 x[QS_RIGID_VZ] - m->wind_w_m_s[2] };
+        qs_scalar va[3];
+        for (int j = 0; j < 3; j++)
+            va[j] = r[0][j] * d[0] + r[1][j] * d[1] + r[2][j] * d[2];
+        if (m->has_drag) {
+            for (int j = 0; j < 3; j++)
+                ab[j] -= m->drag_1_s[j] * va[j];
+        }
+        if (m->has_quad) {
+            const qs_scalar speed = qs_sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]);
+            for (int j = 0; j < 3; j++)
+                ab[j] -= m->drag_quad_1_m[j] * speed * va[j];
+        }
+        if (m->has_rotor_drag) {
+            qs_scalar fx = 0, fy = 0;
+            for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+                const qs_scalar *rp = m->rotor_pos_m[i];
+                const qs_scalar k = -m->rotor_drag_n_s2_m * omega[i];
+                const qs_scalar f0 = k * (va[0] + q * rp[2] - rr * rp[1]);
+                const qs_scalar f1 = k * (va[1] + rr * rp[0] - p * rp[2]);
+                fx += f0;
+                fy += f1;
+                tau[0] -= rp[2] * f1;
+                tau[1] += rp[2] * f0;
+                tau[2] += rp[0] * f1 - rp[1] * f0;
+            }
+            ab[0] += fx * m->inv_mass_1_kg;
+            ab[1] += fy * m->inv_mass_1_kg;
+        }
+    }
+    if (m->has_ge) {
+        qs_scalar fz = 0;
+        for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+            const qs_scalar *rp = m->rotor_pos_m[i];
+            qs_scalar h = x[QS_RIGID_Z] + r[2][0] * rp[0] + r[2][1] * rp[1] + r[2][2] * rp[2];
+            if (!(h > m->ge_h_min_m))
+                h = m->ge_h_min_m;
+            /* The one division of the step: a fixed-point backend takes its reciprocal. */
+            const qs_scalar dt_n = m->rotor_b_n_s2[i] * omega[i] * omega[i] * m->ge_r2_16_m2 /
+                                   (h * h - m->ge_r2_16_m2);
+            fz += dt_n;
+            tau[0] += rp[1] * dt_n;
+            tau[1] -= rp[0] * dt_n;
+        }
+        ab[2] += fz * m->inv_mass_1_kg;
+    }
 }
 
-/* Drag, ground contact and rotational damping, added to the acceleration a (world) and the
-   torque tau (body). Out of line: most steps need none of it. */
+/* Aerodynamics, ground contact and rotational damping, added to the acceleration a (world)
+   and the torque tau (body). Out of line: most steps need none of it. */
 static void rigid_extras(const qs_rigid_model *m, const qs_rigid_contact *c, const qs_scalar *x,
-                         bool contact, qs_scalar a[3], qs_scalar tau[3])
+                         const qs_scalar *omega, bool contact, qs_scalar a[3], qs_scalar tau[3])
 {
-    if (m->has_drag || contact) {
+    const bool aero = m->has_air || m->has_ge;
+    if (aero || contact) {
         qs_scalar rm[3][3];
         qs_quat_to_matrix(&x[QS_RIGID_QW], rm);
-        if (m->has_drag)
-            drag_accel(m, x, rm, a);
+        if (aero) {
+            qs_scalar ab[3] = { 0, 0, 0 };
+            aero_body(m, x, omega, rm, ab, tau);
+            for (int i = 0; i < 3; i++)
+                a[i] += rm[i][0] * ab[0] + rm[i][1] * ab[1] + rm[i][2] * ab[2];
+        }
         if (contact) {
             qs_scalar f_w[3] = { 0, 0, 0 };
             ground_wrench(m, c, x, rm, f_w, tau);
@@ -250,14 +327,14 @@ static __attribute__((noinline)) void euler_full(const qs_rigid_model *m, const 
 }
 
 /*
- * The 13 body derivatives. u = U1..U4 (N, N m), h = sum s_i J_i Omega_i (the rotors'
- * angular momentum along body z, N m s), dh = its time derivative (N m); c: the contact's
- * anchors (may be NULL).
+ * The 13 body derivatives. omega: the rotor speeds (aerodynamics), u = U1..U4 (N, N m),
+ * h = sum s_i J_i Omega_i (the rotors' angular momentum along body z, N m s), dh = its
+ * time derivative (N m); c: the contact's anchors (may be NULL).
  */
 static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m,
                                         const qs_rigid_contact *c, const qs_scalar *restrict x,
-                                        const qs_scalar u[4], qs_scalar h, qs_scalar dh,
-                                        qs_scalar *restrict dxdt)
+                                        const qs_scalar *omega, const qs_scalar u[4],
+                                        qs_scalar h, qs_scalar dh, qs_scalar *restrict dxdt)
 {
     const qs_scalar qw = x[QS_RIGID_QW], qx = x[QS_RIGID_QX], qy = x[QS_RIGID_QY],
                     qz = x[QS_RIGID_QZ];
@@ -286,7 +363,7 @@ static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m,
         contact = z_low < 0;
     }
     if (contact || m->has_extras)
-        rigid_extras(m, c, x, contact, a, tau);
+        rigid_extras(m, c, x, omega, contact, a, tau);
 
     dxdt[QS_RIGID_X] = x[QS_RIGID_VX];
     dxdt[QS_RIGID_Y] = x[QS_RIGID_VY];
@@ -347,14 +424,14 @@ void qs_rigid_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
     qs_scalar u[4], w;
     qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
     const qs_scalar dh = rigid_rotors(m, x, in, dxdt);
-    rigid_body(m, NULL, x, u, momentum(m, &x[QS_RIGID_OMEGA1], w), dh, dxdt);
+    rigid_body(m, NULL, x, &x[QS_RIGID_OMEGA1], u, momentum(m, &x[QS_RIGID_OMEGA1], w), dh, dxdt);
 }
 
 void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
                          const qs_scalar u[4], qs_scalar w_rad_s,
                          qs_scalar dxdt[QS_RIGID_OMEGA1])
 {
-    rigid_body(m, NULL, x, u, m->jr_kg_m2 * w_rad_s, 0, dxdt);
+    rigid_body(m, NULL, x, &x[QS_RIGID_OMEGA1], u, m->jr_kg_m2 * w_rad_s, 0, dxdt);
 }
 
 /*
@@ -369,15 +446,16 @@ static __attribute__((noinline)) qs_scalar rigid_step_steady(const qs_rigid_mode
     const size_t n = QS_RIGID_OMEGA1;
     qs_scalar acc[QS_RIGID_OMEGA1], k[QS_RIGID_OMEGA1], xt[QS_RIGID_OMEGA1];
     qs_scalar u[4], w;
-    qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
-    const qs_scalar h = momentum(m, &x[QS_RIGID_OMEGA1], w);
-    rigid_body(m, c, x, u, h, 0, k);
+    const qs_scalar *omega = &x[QS_RIGID_OMEGA1]; /* held over the step */
+    qs_mixer_apply(&m->mixer, omega, u, &w);
+    const qs_scalar h = momentum(m, omega, w);
+    rigid_body(m, c, x, omega, u, h, 0, k);
     qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, true);
-    rigid_body(m, c, xt, u, h, 0, k);
+    rigid_body(m, c, xt, omega, u, h, 0, k);
     qs_rk4_next(acc, xt, x, k, ws->half_h_s, n, true);
-    rigid_body(m, c, xt, u, h, 0, k);
+    rigid_body(m, c, xt, omega, u, h, 0, k);
     qs_rk4_next(acc, xt, x, k, ws->h_s, n, true);
-    rigid_body(m, c, xt, u, h, 0, k);
+    rigid_body(m, c, xt, omega, u, h, 0, k);
     return qs_rk4_last(x, acc, k, ws->sixth_h_s, n, true);
 }
 
@@ -399,7 +477,8 @@ static __attribute__((noinline)) qs_scalar rigid_step_lag(const qs_rigid_model *
         qs_scalar u[4], w;
         qs_mixer_apply(&m->mixer, &xs[QS_RIGID_OMEGA1], u, &w);
         const qs_scalar dh = rigid_rotors(m, xs, in, k);
-        rigid_body(m, c, xs, u, momentum(m, &xs[QS_RIGID_OMEGA1], w), dh, k);
+        rigid_body(m, c, xs, &xs[QS_RIGID_OMEGA1], u, momentum(m, &xs[QS_RIGID_OMEGA1], w), dh,
+                   k);
         if (s == 0)
             qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, false);
         else if (s < 3)
@@ -466,7 +545,12 @@ qs_scalar qs_rigid_step(const qs_rigid_model *m, qs_rigid_contact *c, const qs_r
 static qs_err vehicle_init(qs_vehicle *v, const qs_params *p, const qs_frame *f, bool ground)
 {
     v->x[QS_RIGID_QW] = QS_K(1.0); /* at rest, level */
-    return qs_rigid_init(&v->m.rigid, p, f, ground);
+    const qs_err err = qs_rigid_init(&v->m.rigid, p, f, ground);
+    /* The mean wind until the vehicle's air model sets each step's. */
+    v->m.rigid.wind_w_m_s[0] = p->wind_x_m_s;
+    v->m.rigid.wind_w_m_s[1] = p->wind_y_m_s;
+    v->m.rigid.wind_w_m_s[2] = p->wind_z_m_s;
+    return err;
 }
 
 static qs_scalar vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT])
@@ -483,14 +567,12 @@ void qs_rigid_specific_force(const qs_rigid_model *m, const qs_rigid_contact *c,
     qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
     qs_scalar r[3][3];
     qs_quat_to_matrix(&x[QS_RIGID_QW], r);
-    for (int j = 0; j < 3; j++) {
-        const qs_scalar vb =
-            r[0][j] * x[QS_RIGID_VX] + r[1][j] * x[QS_RIGID_VY] + r[2][j] * x[QS_RIGID_VZ];
-        f_b[j] = -m->drag_1_s[j] * vb;
-    }
+    f_b[0] = f_b[1] = f_b[2] = 0;
+    qs_scalar tau[3] = { 0, 0, 0 };
+    aero_body(m, x, &x[QS_RIGID_OMEGA1], r, f_b, tau);
     f_b[2] += u[0] * m->inv_mass_1_kg;
     if (m->ground) {
-        qs_scalar f_w[3] = { 0, 0, 0 }, tau[3] = { 0, 0, 0 };
+        qs_scalar f_w[3] = { 0, 0, 0 };
         ground_wrench(m, c, x, r, f_w, tau);
         for (int j = 0; j < 3; j++)
             f_b[j] += (r[0][j] * f_w[0] + r[1][j] * f_w[1] + r[2][j] * f_w[2]) * m->inv_mass_1_kg;

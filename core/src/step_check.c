@@ -8,7 +8,7 @@
 const char *const qs_stiff_term_names[QS_STIFF_COUNT] = {
     "motor lag",
     "ground contact",
-    "linear drag",
+    "drag",
     "rotational damping",
     "Euler coupling",
     "rotor gyroscopics",
@@ -106,9 +106,23 @@ qs_err qs_step_check(const qs_params *p, const qs_frame *f, bool rigid, bool gro
     if (rigid) {
         if (ground)
             r->rate_1_s[QS_STIFF_GROUND] = ground_rate(p);
+        /* Drag on the air velocity: linear c, rotor drag sum c_r Omega_i at omega_max,
+           quadratic 2 c_q |v| (its Jacobian) at QS_STEP_CHECK_AIRSPEED_M_S. */
         const qs_scalar drag = max2(max2(p->drag_lin_x_n_s_m, p->drag_lin_y_n_s_m), p->drag_lin_z_n_s_m);
-        r->rate_1_s[QS_STIFF_DRAG] = drag / p->mass_kg;
-        const qs_scalar c[3] = { p->damp_rot_x_n_m_s, p->damp_rot_y_n_m_s, p->damp_rot_z_n_m_s };
+        const qs_scalar quad =
+            max2(max2(p->drag_quad_x_n_s2_m2, p->drag_quad_y_n_s2_m2), p->drag_quad_z_n_s2_m2);
+        const qs_scalar rotor_drag = p->rotor_drag_n_s2_m * p->omega_max_rad_s;
+        r->rate_1_s[QS_STIFF_DRAG] =
+            (drag + QS_K(4.0) * rotor_drag +
+             QS_K(2.0) * quad * QS_K(QS_STEP_CHECK_AIRSPEED_M_S)) / p->mass_kg;
+        /* The rotor drag's moment on a rotation, sum c_r Omega r_i^2, as a damping. */
+        qs_scalar r2 = 0;
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            r2 += f->rotor[i].x_m * f->rotor[i].x_m + f->rotor[i].y_m * f->rotor[i].y_m +
+                  f->rotor[i].z_m * f->rotor[i].z_m;
+        const qs_scalar rd = rotor_drag * r2;
+        const qs_scalar c[3] = { p->damp_rot_x_n_m_s + rd, p->damp_rot_y_n_m_s + rd,
+                                 p->damp_rot_z_n_m_s + rd };
         qs_scalar ic[3][3];
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)

@@ -142,6 +142,8 @@ qs_err qs_trim_hover(const qs_vehicle *v, const qs_params *p, qs_trim *out)
     if (rigid) {
         qs_rigid_model free_flight = v->m.rigid;
         free_flight.ground = false;
+        free_flight.has_ge = false; /* hover trim: free air, no ground, still air */
+        free_flight.wind_w_m_s[0] = free_flight.wind_w_m_s[1] = free_flight.wind_w_m_s[2] = 0;
         x[QS_RIGID_QW] = QS_K(1.0);
         qs_rigid_body_deriv(&free_flight, x, u, wsum, dxdt);
         out->accel_m_s2 = max3_abs(dxdt[QS_RIGID_VX], dxdt[QS_RIGID_VY], dxdt[QS_RIGID_VZ]);

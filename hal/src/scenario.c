@@ -26,7 +26,8 @@ const char *const hal_scenario_descriptions[HAL_SCENARIO_COUNT] = {
     "flare, touch down at about 0.12 m/s, stop (12 s; heights and speeds scale down on a "
     "vehicle with a thrust-to-weight under 1.3)",
     "climb 1.47 m, stop, hover, then a 0.1 s roll-torque step (left rotors +5 % thrust) and "
-    "its opposite, leaving a bank of a few degrees (5 s)",
+    "its opposite, leaving a bank of a few degrees (5 s; with rotor drag, as x500's, the "
+    "drag on the hubs above the centre of mass then swings the bank back through level)",
 };
 
 qs_err hal_scenario_by_name(const char *name, hal_scenario_id *out)

@@ -115,6 +115,7 @@ static void test_slide_threshold(void)
 {
     qs_params p = preset("x500");
     p.ground_friction = QS_K(0.002);
+    p.rotor_drag_n_s2_m = 0; /* the closed form has friction alone on the yaw */
     const double r = sqrt((double)(p.gear_x_m * p.gear_x_m + p.gear_y_m * p.gear_y_m));
     for (int n = 0; n < 2; n++) {
         const double tau = n == 0 ? -0.005 : -0.009;

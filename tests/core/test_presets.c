@@ -400,6 +400,7 @@ static void test_rotor_inertia_table(void)
 {
     qs_params p = preset("x500");
     p.motor_tau_up_s = p.motor_tau_down_s = 0;
+    p.rotor_drag_n_s2_m = 0; /* the jump's closed form: no rotor drag on the yaw it starts */
     const double j1 = 3e-5, j = (double)p.rotor_inertia_kg_m2;
     p.rotor_inertia_i_kg_m2[0] = (qs_scalar)j1;
     static qs_vehicle v;

@@ -361,6 +361,7 @@ static void test_roll_step(void)
     static flight f;
     memset(&f, 0, sizeof f);
     QS_CHECK_INT(load("x500", &f.p, &f.frame), QS_OK);
+    f.p.rotor_drag_n_s2_m = 0; /* the closed form below is the drag-free body's */
     const qs_err err = begin(&f, HAL_SCENARIO_ROLL_STEP);
     QS_CHECK_INT(err, QS_OK);
     if (err != QS_OK)

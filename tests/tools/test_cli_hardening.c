@@ -106,7 +106,7 @@ static void test_stiff_terms(void)
 
     file_with("drag_lin_z_n_s_m = 5000\n");
     RUN_ERR(ARGS("--model", "rigid", "--preset", "paper-table1", "--params", p_file, "--omega", O0),
-            "linear drag", "the largest --dt every term takes is 0.000563 s");
+            "too large for the drag (drag_lin_*", "the largest --dt every term takes is 0.000563 s");
     /* At 0.1 ms, in free flight from rest, vz settles at the terminal speed -M g / c. */
     c = run_csv(ARGS("run", "--model", "rigid", "--preset", "paper-table1", "--no-ground",
                      "--params", p_file, "--omega", O0, "--dt", "1e-4", "--duration", "0.1",

@@ -35,14 +35,15 @@ static const double OMEGA_MAX = 1145.0; /* core/src/presets.c, paper-table1 */
 /* x500 (core/src/presets.c), the rigid model's default: rotor arm, thrust and drag factors,
    inertia; its rotor table is PX4's numbering (frame_px4 below). */
 static const double X500_M = 2.0643077, X500_L = 0.174, X500_BT = 8.54858e-6, X500_DQ = 1.36777e-7,
-                    X500_IX = 0.0238909, X500_IY = 0.0238909, X500_IZ = 0.044;
+                    X500_IX = 0.0238909, X500_IY = 0.0238909, X500_IZ = 0.044,
+                    X500_CR = 8.06428e-5, X500_ZR = 0.0581309; /* rotor drag, hub height */
 
 /* Paper states, eq. (19). */
 enum { PX, PVX, PY, PVY, PZ, PVZ, PPHI, PDPHI, PTHETA, PDTHETA, PPSI, PDPSI };
 /* Rigid linearisation states (qs/linearize.h). */
 enum { RX, RY, RZ, RVX, RVY, RVZ, REX, REY, REZ, RP, RQ, RR };
 
-static char p_lo[400], p_drag[400], p_g0[400], p_drag_g0[400], p_badkey[400], p_missing[400], p_d0[400];
+static char p_lo[400], p_nodrag[400], p_drag[400], p_g0[400], p_drag_g0[400], p_badkey[400], p_missing[400], p_d0[400];
 
 static double tol(double for_double, double for_float)
 {
@@ -650,7 +651,9 @@ static void test_rigid_hover(void)
 static void test_rigid_default(void)
 {
     const double om = sqrt(X500_M * G / (4.0 * X500_BT));
-    result r = run_text(ARGS("lin", "--model", "rigid"));
+    /* The structure of the drag-free body (rotor drag off): the rotor drag's entries are
+       checked on the default below. */
+    result r = run_text(ARGS("lin", "--model", "rigid", "--params", p_nodrag));
     QS_CHECK(strncmp(r.out, "quadsim lin: rigid model, ", 26) == 0);
     const char *sp = find_line(r.out, "rotor speeds (rad/s): ");
     QS_CHECK(sp != NULL);
@@ -677,6 +680,22 @@ static void test_rigid_default(void)
         a[REX][RP] = a[REY][RQ] = a[REZ][RR] = 1;
         a[RVX][REY] = G;
         a[RVY][REX] = -G;
+        /*
+         * x500's rotor drag (c = 8.06428e-5 N s^2/m, hubs zr = 0.0581309 m above the centre
+         * of mass, Omega at hover): F = -c Omega sum_i P (v + w x r_i), linear at hover:
+         * F_x = -4 c Omega (vx + q zr), F_y = -4 c Omega (vy - p zr); its moments at the
+         * hubs tau_x = -zr F_y, tau_y = zr F_x, tau_z = -c Omega r sum (x_i^2 + y_i^2).
+         */
+        const double k = 4.0 * X500_CR * om, zr = X500_ZR;
+        a[RVX][RVX] = -k / X500_M;
+        a[RVX][RQ] = -k * zr / X500_M;
+        a[RVY][RVY] = -k / X500_M;
+        a[RVY][RP] = k * zr / X500_M;
+        a[RP][RVY] = k * zr / X500_IX;
+        a[RP][RP] = -k * zr * zr / X500_IX;
+        a[RQ][RVX] = -k * zr / X500_IY;
+        a[RQ][RQ] = -k * zr * zr / X500_IY;
+        a[RR][RR] = -k * 2.0 * X500_L * X500_L / X500_IZ;
         for (int i = 0; i < 4; i++) {
             const rotor_signs *f = &frame_px4[i];
             b[RVZ][i] = 2 * X500_BT * om / X500_M;
@@ -1125,15 +1144,19 @@ static bool setup(void)
         return false;
     snprintf(p_lo, sizeof p_lo, "%s/lo.params", scratch);
     snprintf(p_drag, sizeof p_drag, "%s/drag.params", scratch);
+    snprintf(p_nodrag, sizeof p_nodrag, "%s/nodrag.params", scratch);
     snprintf(p_g0, sizeof p_g0, "%s/g0.params", scratch);
     snprintf(p_drag_g0, sizeof p_drag_g0, "%s/drag_g0.params", scratch);
     snprintf(p_badkey, sizeof p_badkey, "%s/badkey.params", scratch);
     snprintf(p_missing, sizeof p_missing, "%s/no-such.params", scratch);
     snprintf(p_d0, sizeof p_d0, "%s/d0.params", scratch);
+/* The linear drag and damping alone: x500's rotor drag (its Gazebo model's) off. */
 #define DRAG                                                                                       \
     "drag_lin_x_n_s_m = 0.3\ndrag_lin_y_n_s_m = 0.4\ndrag_lin_z_n_s_m = 0.5\n"                     \
-    "damp_rot_x_n_m_s = 0.05\ndamp_rot_y_n_m_s = 0.07\ndamp_rot_z_n_m_s = 2\n"
+    "damp_rot_x_n_m_s = 0.05\ndamp_rot_y_n_m_s = 0.07\ndamp_rot_z_n_m_s = 2\n"                     \
+    "rotor_drag_n_s2_m = 0\n"
     return write_str(p_lo, "omega_max_rad_s = 700\n") && write_str(p_drag, DRAG) &&
+           write_str(p_nodrag, "rotor_drag_n_s2_m = 0\n") &&
            write_str(p_g0, "gravity_m_s2 = 0\n") &&
            write_str(p_drag_g0, DRAG "gravity_m_s2 = 0\n") &&
            write_str(p_badkey, "no_such_key = 1\n") &&

@@ -58,7 +58,7 @@ static const double X500_M = 2.0643077, X500_B = 8.54858e-6, X500_GEAR_Y = 0.132
 
 static char p_pwm_end[400], p_pwm[400], p_omega_end[400], p_omega[400]; /* good scripts */
 static char p_bad[400], p_bad_line3[420], p_missing[400];             /* bad ones */
-static char p_noise[400], p_alt[400], p_slow[400], p_stiff[400];                    /* params files */
+static char p_noise[400], p_alt[400], p_slow[400], p_stiff[400], p_nodrag[400];                    /* params files */
 static char p_end_frac[400], p_far[400]; /* scripts whose length the run cannot take */
 
 /* Tolerances that are round-off only: for double, or for float. */
@@ -393,8 +393,10 @@ static void test_scenarios(void)
     result_free(&b);
     result_free(&x);
 
-    /* roll-step (on x500): 5 s, left side up (phi > 0), no pitch or yaw. */
-    csv c = run_csv(ARGS("run", "--scenario", "roll-step", "--every", "10"));
+    /* roll-step (on x500): 5 s, left side up (phi > 0), no pitch or yaw. Without x500's
+       rotor drag: with it, the drag on the hubs above the centre of mass swings the bank
+       back through level within the 5 s. */
+    csv c = run_csv(ARGS("run", "--scenario", "roll-step", "--every", "10", "--params", p_nodrag));
     QS_CHECK_INT(c.rows, 501);
     if (c.rows > 1) {
         const size_t last = c.rows - 1;
@@ -811,6 +813,7 @@ static bool setup(void)
     snprintf(p_alt, sizeof p_alt, "%s/alt.params", scratch);
     snprintf(p_slow, sizeof p_slow, "%s/slow.params", scratch);
     snprintf(p_stiff, sizeof p_stiff, "%s/stiff.params", scratch);
+    snprintf(p_nodrag, sizeof p_nodrag, "%s/nodrag.params", scratch);
     snprintf(p_end_frac, sizeof p_end_frac, "%s/end_frac.script", scratch);
     snprintf(p_far, sizeof p_far, "%s/far.script", scratch);
     return write_str(p_pwm_end, "# ESC script\n"
@@ -832,6 +835,7 @@ static bool setup(void)
            write_str(p_alt, "baro_alt0_m = 1500\n") &&
            write_str(p_slow, "rate_max_rad_s = 2\n") &&
            write_str(p_stiff, "ground_stiffness_n_m = 1e7\n") &&
+           write_str(p_nodrag, "rotor_drag_n_s2_m = 0\n") &&
            write_str(p_end_frac, "0 omega 0 0 0 0\n0.0015 end\n") &&
            write_str(p_far, "1e30 omega 0 0 0 0\n");
 }

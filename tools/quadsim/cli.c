@@ -222,10 +222,13 @@ int cli_step_error(const char *cmd, const qs_params *p, const qs_frame *f, qs_mo
         break;
     }
     case QS_STIFF_DRAG:
-        snprintf(what, sizeof what, " (drag_lin_*_n_s_m over mass_kg %g)", (double)p->mass_kg);
+        snprintf(what, sizeof what,
+                 " (drag_lin_*, drag_quad_* at 100 m/s and rotor_drag_n_s2_m at omega_max, over "
+                 "mass_kg %g)", (double)p->mass_kg);
         break;
     case QS_STIFF_DAMPING:
-        snprintf(what, sizeof what, " (damp_rot_*_n_m_s over the inertia)");
+        snprintf(what, sizeof what,
+                 " (damp_rot_*_n_m_s and the rotor drag's moment over the inertia)");
         break;
     case QS_STIFF_EULER:
         snprintf(what, sizeof what, " at rate_max_rad_s %g (or a smaller rate_max_rad_s)",

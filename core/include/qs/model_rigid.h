@@ -6,13 +6,20 @@
  *
  *   d pos_w/dt = v_w
  *   d v_w/dt   = R(q) F_b / M + F_ground_w / M - g e_z
- *                F_b = (0, 0, U1) - diag(drag_lin) R(q)^T v_w
+ *                F_b = (0, 0, U1) + F_aero_b,  F_aero_b = - diag(drag_lin) v_a
+ *                      - diag(drag_quad) |v_a| v_a                  (body drag)
+ *                      - sum_i c_r Omega_i P (v_a + w_b x r_i)      (rotor drag)
+ *                      + sum_i (g_i - 1) b_i Omega_i^2 z_b          (ground effect)
+ *                v_a = R(q)^T (v_w - wind_w), the air velocity in the body frame;
+ *                P = diag(1, 1, 0) the rotor plane; g_i = 1 / (1 - (R_r / (4 h_i))^2),
+ *                h_i >= R_r / 2 the hub height of rotor i above z = 0 (Cheeseman-Bennett)
  *   d q/dt     = q (x) (0, w_b) / 2                           (Hamilton product)
  *   I dw_b/dt  = tau - w_b x (I w_b)                          (Euler's equation)
  *                tau = (U2, U3, U4)                           sum r_i x T_i - s_i d W_i z_b
  *                    - w_b x (h z_b)                          rotor gyroscopic torque
  *                    - (dh/dt) z_b                            reaction of rotor acceleration
  *                    - diag(damp_rot) w_b + tau_ground_b
+ *                    + sum_i r_i x F_aero_i                         rotor drag, ground effect
  *   d Omega_i/dt: the motor lag of qs/rotor_lag.h
  *
  * with U1..U4 from the mixer (qs/mixer.h) of the same rotor table as the paper model, so
@@ -92,6 +99,18 @@ typedef struct qs_rigid_model {
     qs_scalar ground_c_n_s_m2;   /* its ramp from the first touch: c / depth_ref per metre */
     qs_scalar ground_mu;         /* Coulomb friction coefficient */
     qs_scalar gear_reach_m;      /* no gear point is lower than z - gear_reach */
+    /* Aerodynamics (README "Effects"): rotor drag c_r, quadratic drag / M, ground effect. */
+    qs_scalar rotor_pos_m[QS_ROTOR_COUNT][3]; /* hubs, body frame */
+    qs_scalar rotor_b_n_s2[QS_ROTOR_COUNT];   /* b_i (with the fault gains) */
+    qs_scalar rotor_drag_n_s2_m;              /* c_r */
+    qs_scalar drag_quad_1_m[3];               /* drag_quad / M per body axis */
+    qs_scalar ge_r2_16_m2;                    /* (R_r / 4)^2 */
+    qs_scalar ge_h_min_m;                     /* R_r / 2: lowest hub height of the law */
+    bool has_rotor_drag, has_quad, has_ge;
+    bool has_air;                /* a term on the air velocity (drag of any kind) */
+    /* Input of the next step, not a constant: the wind (world, m/s) the vehicle flies in
+       (qs_vehicle_step sets it from its qs_wind; zero: still air). */
+    qs_scalar wind_w_m_s[3];
 } qs_rigid_model;
 
 /*

@@ -11,8 +11,11 @@
  *   ground contact         heave, roll and pitch spring-damper modes on four     2.5
  *                          points; friction below the slip speed at the static
  *                          load, mu g / slip times the lever of the gear points
- *   linear drag            max_i drag_lin_i / M                                  2.78
- *   rotational damping     ||I^-1 C||                                           2.78
+ *   drag                   (max_i drag_lin_i + 4 c_r omega_max                   2.78
+ *                          + 2 max_i drag_quad_i V) / M: linear, rotor and
+ *                          quadratic drag's Jacobians, V = 100 m/s of air
+ *   rotational damping     ||I^-1 C||, C = damp_rot + c_r omega_max sum |r_i|^2  2.78
+ *                          (the rotor drag's moment on a rotation)
  *   Euler coupling         max over spins w = rate_max e_a of ||J_E(w)||         2.5
  *                          J_E(w) = I^-1 ([I w]x - [w]x I), the Jacobian of
  *                          -I^-1 (w x I w)
@@ -36,6 +39,9 @@
 #include "qs/mixer.h"
 #include "qs/params.h"
 #include "qs/scalar.h"
+
+/* The airspeed the quadratic drag is checked for (wind envelope 50 m/s plus flight). */
+#define QS_STEP_CHECK_AIRSPEED_M_S 100.0
 
 typedef enum qs_stiff_term {
     QS_STIFF_MOTOR_LAG = 0,

@@ -1,5 +1,6 @@
 /*
- * Hover trim: the rotor speeds that hold a vehicle still and level in the air.
+ * Hover trim: the rotor speeds that hold a vehicle still and level in still, free air (no
+ * wind, no ground effect).
  *
  * At rest (zero velocity, level attitude, zero body or Euler rates) both models need
  *   U1 = M g,  U2 = U3 = U4 = 0
