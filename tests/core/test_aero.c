@@ -76,7 +76,7 @@ static void test_rotor_drag_closed_form(void)
     const double c = 8.06428e-5, zr = 0.0581309, l = 0.174, om = 700.0;
     const double m = (double)p.mass_kg, iy = (double)p.iyy_kg_m2, ix = (double)p.ixx_kg_m2;
     const double iz = (double)p.izz_kg_m2;
-    QS_CHECK_NEAR(p.rotor_drag_n_s2_m, c, 0);
+    QS_CHECK_NEAR(p.rotor_drag_n_s2_m, (qs_scalar)c, 0); /* model.sdf rotorDragCoefficient */
     const double pos[3] = { 0, 0, 10 }, vel[3] = { 3, 0, 0 }, zero[3] = { 0, 0, 0 };
     set_state(&v, pos, vel, 0, zero, om);
     qs_scalar dx[QS_RIGID_NX], f_b[3];
