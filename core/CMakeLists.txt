@@ -18,6 +18,7 @@ add_library(qs_core STATIC
   src/model_rigid.c
   src/quat.c
   src/sensors.c
+  src/wind.c
   src/step_check.c
   src/linalg.c
   src/linearize.c

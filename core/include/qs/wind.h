@@ -65,19 +65,28 @@ typedef struct qs_wind {
 
 /*
  * From validated p (wind_*, turb_*), the step dt_s (> 0) and the run's seed. Still air
- * (all zero) and no turbulence is the default. QS_ERR_ARG for NULL or dt_s <= 0.
+ * (all zero) and no turbulence is the default: then turbulent is false, wind_w_m_s is the
+ * mean and no numbers are drawn. With turbulence the gust starts from its stationary
+ * distribution (pairs 0..2 of the stream; step k then draws pairs 3k+3..3k+5).
+ * QS_ERR_ARG for NULL, dt_s not finite or <= 0, and (what qs_params_validate refuses
+ * anyway) a mean or sigma not finite, a sigma < 0, or turb_alt_m not finite or <= 0 with
+ * some sigma > 0; *w is left untouched then.
  */
 qs_err qs_wind_init(qs_wind *w, const qs_params *p, qs_scalar dt_s, uint64_t seed);
 
 /* Advance the turbulence by one step (nothing without turbulence): wind_w_m_s is then
-   the wind of the next step. */
+   the wind of the next step. w from a successful qs_wind_init. Fixed work: three normal
+   pairs (qs/rng.h) and a few multiply-adds. */
 void qs_wind_step(qs_wind *w);
 
-/* MIL-F-8785C low-altitude scale lengths L_u, L_v, L_w (m) at altitude alt_m (m). */
+/* MIL-F-8785C low-altitude scale lengths L_u, L_v, L_w (m) at altitude alt_m (m), the
+   formula as it stands for alt_m in (0, 304.8] (turb_alt_m's range; 1000 ft is where the
+   low-altitude model ends and L_u = L_v = h). */
 void qs_dryden_lengths(double alt_m, double length_m[3]);
 
 /* The Dryden PSD of axis (0 u, 1 v, 2 w) at w_rad_s for sigma, L and V as above
-   ((m/s)^2 per rad/s, one-sided). For the tests and the README. */
+   ((m/s)^2 per rad/s, one-sided); length_m, airspeed_m_s > 0. NaN for another axis. For
+   the tests and the README. */
 double qs_dryden_psd(int axis, double w_rad_s, double sigma_m_s, double length_m,
                      double airspeed_m_s);
 
