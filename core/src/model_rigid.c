@@ -545,12 +545,7 @@ qs_scalar qs_rigid_step(const qs_rigid_model *m, qs_rigid_contact *c, const qs_r
 static qs_err vehicle_init(qs_vehicle *v, const qs_params *p, const qs_frame *f, bool ground)
 {
     v->x[QS_RIGID_QW] = QS_K(1.0); /* at rest, level */
-    const qs_err err = qs_rigid_init(&v->m.rigid, p, f, ground);
-    /* The mean wind until the vehicle's air model sets each step's. */
-    v->m.rigid.wind_w_m_s[0] = p->wind_x_m_s;
-    v->m.rigid.wind_w_m_s[1] = p->wind_y_m_s;
-    v->m.rigid.wind_w_m_s[2] = p->wind_z_m_s;
-    return err;
+    return qs_rigid_init(&v->m.rigid, p, f, ground);
 }
 
 static qs_scalar vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT])

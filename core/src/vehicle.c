@@ -94,6 +94,10 @@ qs_err qs_vehicle_init_class(qs_vehicle *v, const qs_model_class *cls, const qs_
         err = qs_rotor_lag_init(&v->lag, p);
     if (err == QS_OK)
         err = cls->init(v, p, f, ground);
+    if (err == QS_OK)
+        err = qs_wind_init(&v->wind, p, dt_s, opts != NULL ? opts->seed : 0);
+    if (err == QS_OK && cls->id == QS_MODEL_RIGID)
+        memcpy(v->m.rigid.wind_w_m_s, v->wind.wind_w_m_s, sizeof v->wind.wind_w_m_s);
     if (err == QS_OK && (opts == NULL || !opts->no_step_check))
         err = qs_step_check(p, f, cls->id == QS_MODEL_RIGID, ground, dt_s, NULL);
     return err;
@@ -275,6 +279,14 @@ static __attribute__((noinline)) void mend_commands(qs_vehicle *v, const qs_scal
     }
 }
 
+/* The turbulence's next value, for the next step. Out of line: off by default. */
+static __attribute__((noinline)) void next_wind(qs_vehicle *v)
+{
+    qs_wind_step(&v->wind);
+    if (v->model == QS_MODEL_RIGID)
+        memcpy(v->m.rigid.wind_w_m_s, v->wind.wind_w_m_s, sizeof v->wind.wind_w_m_s);
+}
+
 qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT])
 {
     if (v->guard.tripped)
@@ -297,6 +309,8 @@ qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_C
     if (!(sum <= QS_K(QS_GUARD_BOUND)))
         return trip(v);
     v->steps++;
+    if (v->wind.turbulent)
+        next_wind(v);
     return QS_OK;
 }
 

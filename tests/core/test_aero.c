@@ -338,6 +338,51 @@ static void test_step_check(void)
     QS_CHECK_INT(qs_step_check(&p, &f, true, false, QS_K(0.001), &r), QS_OK);
 }
 
+/* Turbulence through the vehicle: the model flies in wind_w_m_s, which follows the Dryden
+   generator step by step; the same seed gives the same flight bit for bit, another seed
+   another flight; the wind's mean over a long hover is the mean wind. */
+static void test_turbulent_flight(void)
+{
+    qs_params p = preset("x500");
+    p.wind_x_m_s = QS_K(3.0);
+    p.turb_sigma_u_m_s = p.turb_sigma_v_m_s = QS_K(1.0);
+    p.turb_sigma_w_m_s = QS_K(0.5);
+    static qs_vehicle a, b, c;
+    qs_frame f;
+    QS_CHECK_INT(qs_frame_from_params(&p, &f), QS_OK);
+    qs_vehicle_opts o = { .no_ground = true, .seed = 42 };
+    QS_CHECK_INT(qs_vehicle_init_opts(&a, QS_MODEL_RIGID, &p, &f, QS_K(0.001), &o), QS_OK);
+    QS_CHECK_INT(qs_vehicle_init_opts(&b, QS_MODEL_RIGID, &p, &f, QS_K(0.001), &o), QS_OK);
+    o.seed = 43;
+    QS_CHECK_INT(qs_vehicle_init_opts(&c, QS_MODEL_RIGID, &p, &f, QS_K(0.001), &o), QS_OK);
+    QS_CHECK(a.wind.turbulent);
+    qs_trim t;
+    QS_CHECK_INT(qs_trim_hover(&a, &p, &t), QS_OK);
+    qs_scalar ic[QS_IC_COUNT] = { 0 };
+    ic[QS_IC_RIGID_Z] = QS_K(100.0);
+    for (int i = 0; i < 4; i++)
+        ic[QS_IC_ROTOR1 + i] = t.omega_rad_s[i];
+    qs_vehicle_set_ic(&a, ic);
+    qs_vehicle_set_ic(&b, ic);
+    qs_vehicle_set_ic(&c, ic);
+    double mean = 0, diff = 0;
+    const int n = 20000;
+    for (int k = 0; k < n; k++) {
+        /* The model's input is the generator's value of this step. */
+        QS_CHECK(memcmp(a.m.rigid.wind_w_m_s, a.wind.wind_w_m_s, sizeof a.wind.wind_w_m_s) == 0);
+        mean += (double)a.m.rigid.wind_w_m_s[0];
+        QS_CHECK_INT(qs_vehicle_step(&a, t.omega_rad_s), QS_OK);
+        QS_CHECK_INT(qs_vehicle_step(&b, t.omega_rad_s), QS_OK);
+        QS_CHECK_INT(qs_vehicle_step(&c, t.omega_rad_s), QS_OK);
+        diff = fmax(diff, fabs((double)a.x[QS_RIGID_VX] - (double)c.x[QS_RIGID_VX]));
+    }
+    QS_CHECK(memcmp(a.x, b.x, sizeof a.x) == 0);
+    QS_CHECK(diff > 1e-6);
+    printf("turbulent hover, 20 s: mean wind x %.3f m/s (mean 3, sigma 1, correlation time "
+           "%.1f s), seeds 42 and 43 differ by up to %.3g m/s in vx\n", mean / n,
+           a.wind.length_m[0] / a.wind.airspeed_m_s, diff);
+}
+
 int main(void)
 {
     test_rotor_drag_closed_form();
@@ -346,5 +391,6 @@ int main(void)
     test_wind_without_drag();
     test_ground_effect();
     test_step_check();
+    test_turbulent_flight();
     return qs_test_finish("test_aero");
 }

@@ -23,6 +23,7 @@
 #include "qs/scalar.h"
 #include "qs/sensors.h"
 #include "qs/step_check.h"
+#include "qs/wind.h"
 
 typedef enum qs_model_id {
     QS_MODEL_PAPER = 0, /* the seed paper's model, qs/model_paper.h */
@@ -116,6 +117,8 @@ typedef struct qs_vehicle {
     qs_rate_watch rate_watch;  /* filled by qs_vehicle_watch_rate */
     uint32_t cmd_invalid;      /* rotor commands that were NaN or negative: taken as 0 */
     uint32_t cmd_clamped;      /* rotor commands above omega_max_rad_s: taken as omega_max */
+    qs_wind wind;              /* rigid model: the air it flies in (mean wind, turbulence);
+                                  its wind_w_m_s is the next step's */
 } qs_vehicle;
 
 /*
@@ -133,6 +136,7 @@ typedef struct qs_vehicle_opts {
     bool no_ground;     /* rigid model: no ground contact (free flight) */
     bool no_step_check; /* for analyses that never step (linearisation): dt is not checked
                            against the stiff terms; such a vehicle must not be stepped */
+    uint64_t seed;      /* the turbulence's seed (qs/wind.h); 0 is a seed like any other */
 } qs_vehicle_opts;
 
 /* qs_vehicle_init with options (opts may be NULL). */
