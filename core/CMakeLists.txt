@@ -14,6 +14,7 @@ add_library(qs_core STATIC
   src/mixer.c
   src/rk4.c
   src/rotor_lag.c
+  src/battery.c
   src/model_paper.c
   src/model_rigid.c
   src/quat.c
