@@ -251,9 +251,9 @@ int cli_step_error(const char *cmd, const qs_params *p, const qs_frame *f, qs_mo
 }
 
 int cli_vehicle_init(const char *cmd, qs_vehicle *v, qs_model_id model, const qs_params *p,
-                     const qs_frame *f, double dt_s, bool no_ground)
+                     const qs_frame *f, double dt_s, bool no_ground, uint64_t seed)
 {
-    const qs_vehicle_opts o = { .no_ground = no_ground };
+    const qs_vehicle_opts o = { .no_ground = no_ground, .seed = seed };
     const qs_err err = qs_vehicle_init_opts(v, model, p, f, (qs_scalar)dt_s, &o);
     if (err == QS_ERR_STEP_UNSTABLE)
         return cli_step_error(cmd, p, f, model, !no_ground, dt_s);

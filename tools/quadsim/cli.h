@@ -103,11 +103,12 @@ int cli_step_error(const char *cmd, const qs_params *p, const qs_frame *f, qs_mo
                    bool ground, double dt_s);
 
 /*
- * Set up vehicle v for model, p, f, dt_s (ground unless no_ground); a failure is the one-line
- * error (the step-size check's with cli_step_error). 0 or the exit code.
+ * Set up vehicle v for model, p, f, dt_s (ground unless no_ground; seed: the turbulence's);
+ * a failure is the one-line error (the step-size check's with cli_step_error). 0 or the
+ * exit code.
  */
 int cli_vehicle_init(const char *cmd, qs_vehicle *v, qs_model_id model, const qs_params *p,
-                     const qs_frame *f, double dt_s, bool no_ground);
+                     const qs_frame *f, double dt_s, bool no_ground, uint64_t seed);
 
 /*
  * Initial conditions ic against the envelope (qs_vehicle_check_ic): 0 or the exit code of

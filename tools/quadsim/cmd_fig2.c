@@ -275,8 +275,8 @@ int cmd_fig2(int argc, char **argv)
     qs_frame_preset(QS_FRAME_PAPER, &p, &f);
     static qs_vehicle v[NMODEL]; /* large; static keeps them off the stack */
     const qs_vehicle_opts free_flight = { .no_ground = true };
-    if ((rc = cli_vehicle_init(CMD, &v[1], QS_MODEL_PAPER, &p, &f, dt, true)) != 0 ||
-        (rc = cli_vehicle_init(CMD, &v[2], QS_MODEL_RIGID, &p, &f, dt, true)) != 0)
+    if ((rc = cli_vehicle_init(CMD, &v[1], QS_MODEL_PAPER, &p, &f, dt, true, 0)) != 0 ||
+        (rc = cli_vehicle_init(CMD, &v[2], QS_MODEL_RIGID, &p, &f, dt, true, 0)) != 0)
         return rc;
     qs_trim trim;
     if (qs_trim_hover(&v[1], &p, &trim) != QS_OK)

@@ -50,7 +50,7 @@ static const char help[] =
     "                        gyro_A|accel_A stuck [V]|saturate L, any clear); a script may\n"
     "                        hold such lines too. Adds a last CSV column 'faults'\n"
     "  --no-ground           rigid: no ground contact (free flight)\n"
-    "  --seed N              rigid: seed of the sensor noise (default 0)\n"
+    "  --seed N              rigid: seed of the sensor noise and the turbulence (default 0)\n"
     "  --every N             write the t = 0 row, then every N-th step (default 1);\n"
     "                        the final step is always written\n"
     "  --out FILE            output file (default standard output); written only on success\n"
@@ -220,7 +220,8 @@ int cmd_run(int argc, char **argv)
     if (a.no_ground && !rigid)
         return cli_fail(CMD, "--no-ground needs --model rigid (the paper model has no ground)");
     if (a.seed != NULL && !rigid)
-        return cli_fail(CMD, "--seed needs --model rigid (the paper model has no sensor outputs)");
+        return cli_fail(CMD, "--seed needs --model rigid (the paper model has no sensors and no "
+                             "turbulence)");
     uint64_t seed = 0;
     if (a.seed != NULL && cli_parse_u64(a.seed, 0, UINT64_MAX, &seed) != 0)
         return cli_fail(CMD, "--seed: '%s' is not a whole number 0..2^64-1", a.seed);
@@ -304,7 +305,7 @@ int cmd_run(int argc, char **argv)
         return cli_fail(CMD, "--every: '%s' is not a whole number >= 1", a.every);
 
     static qs_vehicle v; /* large; static keeps it off the stack */
-    if ((rc = cli_vehicle_init(CMD, &v, model, &p, &frame, dt, a.no_ground)) != 0)
+    if ((rc = cli_vehicle_init(CMD, &v, model, &p, &frame, dt, a.no_ground, seed)) != 0)
         return rc;
 
     qs_err err;
