@@ -16,21 +16,36 @@
  * at no cost):
  *   - the IMU samples at imu_rate_hz (instants k / rate on the physics step's grid: the
  *     first step at or after each; 0 = every step) and outputs the mean of each
- *     imu_decimation samples (an output data rate of rate / decimation), held between;
+ *     imu_decimation samples (an output data rate of rate / decimation), held between.
+ *     Exactly: with P = 1 / (rate dt) (>= 1), sample k is taken at step k P when P is
+ *     within round-off (QS_SENSORS_RATE_TOL relative) of a whole number, which it then
+ *     becomes, else at step ceil(k P (1 - 1e-12)) (the 1e-12 puts an instant that the
+ *     rounding of P moved just past a step back on it); the same rule for the GPS;
  *   - white noise as a density N: sigma = N sqrt(imu_rate) per sample, on top of the
- *     plain per-sample noise (independent, variances add);
+ *     plain per-sample noise (independent, variances add; the plain part keeps its bits);
  *   - bias random walk K: b_k+1 = b_k + K sqrt(1 / imu_rate) n_k, from the plain bias
  *     (Allan deviation: N / sqrt(tau) and K sqrt(tau / 3), as Gazebo's and PX4's IMU);
+ *     imu_rate is the effective 1 / (P dt);
  *   - vibration: each rotor's imbalance, a vector rotating with the rotor in the body x-y
  *     plane, k Omega_i^2 (cos phi_i, s_i sin phi_i, 0), phi_i = integral of Omega_i dt
- *     (integrated per step), on the accelerometer (vib_accel) and the gyro (vib_gyro);
- *   - clipping at +-range per axis (0 = none), last, each clipped sample counted;
+ *     (integrated per step: phi_i at step n is the sum of Omega_i dt over the steps before
+ *     it, 0 at step 0, wrapped into [0, 2 pi) by subtraction), on the accelerometer
+ *     (vib_accel) and the gyro (vib_gyro);
+ *   - clipping at +-range per axis (0 = none), last (on the published mean), each clipped
+ *     axis of each output counted (the counters saturate at UINT32_MAX);
  *   - magnetometer: the home's field B_w (world x north, y west, z up: (B cos I cos D,
  *     -B cos I sin D, -B sin I)), B_b = R^T B_w + bias + noise, sampled with the IMU;
  *   - GPS: position and velocity (world) at gps_rate_hz (0 = every step), each fix with
  *     white noise (horizontal per axis, vertical, velocity per axis) and reported
  *     gps_latency_s after it was taken (rounded to whole steps; up to QS_GPS_MAX_IN_FLIGHT
- *     fixes in flight). Before the first fix is due the reading is the first fix's truth.
+ *     fixes in flight). Before the first IMU output and before the first fix is reported,
+ *     the reading is the current truth (true rate and specific force, R^T B_w, true
+ *     position and velocity): a value a consumer can start from, with nothing held yet.
+ * Random numbers (normal pairs, qs_rng_gauss2_at, one stream per part, so each effect's
+ * draws do not depend on which others are on): stream QS_RNG_STREAM_IMU pair 6k + j for
+ * IMU sample k: j = 0 density gyro x, y; 1 gyro z, accel x; 2 accel y, z; 3..5 the walks
+ * in the same order. QS_RNG_STREAM_MAG pair 2k: x, y; 2k + 1: z (first of the pair).
+ * QS_RNG_STREAM_GPS pair 3f for fix f: pos x, y; 3f + 1: pos z, vel x; 3f + 2: vel y, z.
  *
  * ISA (ICAO standard atmosphere), geopotential altitude h in m:
  *   h <= 11 km: p = 101325 (1 - 0.0065 h / 288.15)^(g0 / (R 0.0065)),  g0 / (R L) = 5.25588
@@ -91,10 +106,12 @@ typedef struct qs_sensors {
     double mag_noise_t;
     double gps_rate_hz;          /* effective: 1 / dt when 0 */
     uint64_t gps_latency_steps;
+    double imu_period_steps, gps_period_steps; /* P = 1 / (rate dt) >= 1, see above */
     double gps_pos_noise_m, gps_alt_noise_m, gps_vel_noise_m_s;
     /* state (qs_sensors_update) */
     uint64_t imu_samples;        /* IMU samples taken */
     uint64_t gps_fixes;          /* GPS fixes taken */
+    uint64_t imu_due_step, gps_due_step; /* the steps the next sample and fix are due at */
     double gyro_walk_bias_rad_s[3], accel_walk_bias_m_s2[3]; /* the walks' part of the bias */
     double vib_phase_rad[4];     /* phi_i, in [0, 2 pi) */
     double acc_gyro[3], acc_accel[3], acc_mag[3]; /* decimation sums */
@@ -118,13 +135,21 @@ typedef struct qs_sensor_sample {
 } qs_sensor_sample;
 
 /* From validated p (biases, noise, baro_alt0_m) and a seed: the plain sample only (the
-   realism keys are not looked at). */
+   realism keys are not looked at; realism off, the rest of s zeroed, the field 0). */
 void qs_sensors_init(qs_sensors *s, const qs_params *p, uint64_t seed);
+
+/* Relative round-off allowed in rate x dt (the rate check, whole periods): the keys and
+   dt_s are qs_scalar, so a float build's 1000 Hz and 0.001 s miss 1 by ~5e-8. */
+#define QS_SENSORS_RATE_TOL (1e-9 + 16.0 * QS_SCALAR_EPSILON)
 
 /*
  * The full set from validated p, seed and the physics step dt_s (> 0): plain sample plus
- * the realism above. QS_ERR_ARG for NULL or dt_s <= 0; QS_ERR_RANGE when imu_rate_hz or
- * gps_rate_hz is above 1 / dt_s (the physics step cannot sample that fast).
+ * the realism above. QS_ERR_ARG for NULL, dt_s <= 0 or not finite, or a realism key
+ * outside its envelope (negative, not finite, imu_decimation not whole); QS_ERR_RANGE
+ * when imu_rate_hz or gps_rate_hz is above 1 / dt_s (rate dt > 1 + QS_SENSORS_RATE_TOL:
+ * the physics step cannot sample that fast) or the GPS would hold more than QS_GPS_FIXES
+ * fixes in flight (gps_rate_hz 0, every step, with gps_latency_s above 30 steps). On an
+ * error s is left as qs_sensors_init leaves it (realism off).
  */
 qs_err qs_sensors_setup(qs_sensors *s, const qs_params *p, uint64_t seed, qs_scalar dt_s);
 
