@@ -135,7 +135,8 @@ typedef struct qs_sensor_sample {
 } qs_sensor_sample;
 
 /* From validated p (biases, noise, baro_alt0_m) and a seed: the plain sample only (the
-   realism keys are not looked at; realism off, the rest of s zeroed, the field 0). */
+   realism keys are not looked at: realism off, the rest of s zeroed, so the magnetometer
+   reads 0 and the GPS the truth). */
 void qs_sensors_init(qs_sensors *s, const qs_params *p, uint64_t seed);
 
 /* Relative round-off allowed in rate x dt (the rate check, whole periods): the keys and
