@@ -96,6 +96,12 @@ qs_err qs_vehicle_init_class(qs_vehicle *v, const qs_model_class *cls, const qs_
         err = cls->init(v, p, f, ground);
     if (err == QS_OK)
         err = qs_wind_init(&v->wind, p, dt_s, opts != NULL ? opts->seed : 0);
+    if (err == QS_OK)
+        err = qs_battery_init(&v->battery, p);
+    v->sag = !v->battery.ideal && v->battery.cells > 0;
+    v->dt_s = dt_s;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        v->rotor_d_n_m_s2[i] = f->rotor[i].drag_coeff_n_m_s2;
     if (err == QS_OK && cls->id == QS_MODEL_RIGID)
         memcpy(v->m.rigid.wind_w_m_s, v->wind.wind_w_m_s, sizeof v->wind.wind_w_m_s);
     if (err == QS_OK && (opts == NULL || !opts->no_step_check))
@@ -234,8 +240,13 @@ qs_err qs_vehicle_set_rotor_gains(qs_vehicle *v, const qs_frame *f,
 {
     if (v == NULL)
         return QS_ERR_ARG;
-    return qs_mixer_init_gains(v->model == QS_MODEL_RIGID ? &v->m.rigid.mixer : &v->m.paper.mixer,
-                               f, gain);
+    const qs_err err = qs_mixer_init_gains(
+        v->model == QS_MODEL_RIGID ? &v->m.rigid.mixer : &v->m.paper.mixer, f, gain);
+    if (err == QS_OK && v->model == QS_MODEL_RIGID) {
+        for (int i = 0; i < QS_ROTOR_COUNT; i++) /* the ground effect's thrust, too */
+            v->m.rigid.rotor_b_n_s2[i] = f->rotor[i].thrust_coeff_n_s2 * gain[i];
+    }
+    return err;
 }
 
 /* The guard tripped: record the first non-finite state, else the largest. Out of line. */
@@ -303,6 +314,13 @@ qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_C
         mend_commands(v, cmd, mended);
         cmd = mended;
     }
+    qs_scalar sagged[QS_ROTOR_COUNT];
+    if (v->sag) {
+        const qs_scalar s = qs_battery_speed_scale(&v->battery);
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            sagged[i] = cmd[i] * s;
+        cmd = sagged;
+    }
     const qs_scalar sum = v->cls->step(v, cmd);
     /* The guard: NaN and infinities propagate through the sum of magnitudes (the rotor
        states, left out when steady, stay between their start value and a mended command). */
@@ -311,7 +329,31 @@ qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_C
     v->steps++;
     if (v->wind.turbulent)
         next_wind(v);
+    if (v->sag)
+        qs_battery_step(&v->battery, qs_vehicle_shaft_power_w(v), v->dt_s);
     return QS_OK;
+}
+
+qs_scalar qs_vehicle_shaft_power_w(const qs_vehicle *v)
+{
+    const qs_scalar *w = &v->x[qs_model_rotor_index(v->model)];
+    qs_scalar sum = 0;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        sum += v->rotor_d_n_m_s2[i] * w[i] * w[i] * w[i];
+    return sum;
+}
+
+void qs_vehicle_supply(const qs_vehicle *v, qs_scalar *volts_v, qs_scalar *amps_a)
+{
+    const qs_battery *b = &v->battery;
+    if (v->sag || b->cells <= 0) {
+        *volts_v = b->voltage_v;
+        *amps_a = b->current_a;
+        return;
+    }
+    /* An ideal supply is not stepped: the current of the present power at V_full. */
+    *volts_v = b->v_full_v;
+    *amps_a = qs_vehicle_shaft_power_w(v) * b->inv_efficiency * b->inv_v_full_1_v;
 }
 
 /* Where a model keeps its body rates (paper: its Euler-angle rates). */
@@ -335,12 +377,31 @@ bool qs_vehicle_watch_rate(qs_vehicle *v)
     return false;
 }
 
+qs_err qs_vehicle_truth(const qs_vehicle *v, qs_sensor_truth *out)
+{
+    if (v == NULL || out == NULL || v->model != QS_MODEL_RIGID)
+        return QS_ERR_ARG;
+    out->step = v->steps;
+    qs_rigid_specific_force(&v->m.rigid, &v->contact, v->x, out->specific_force_m_s2);
+    for (int i = 0; i < 3; i++) {
+        out->rate_rad_s[i] = v->x[QS_RIGID_P + i];
+        out->pos_m[i] = v->x[QS_RIGID_X + i];
+        out->vel_m_s[i] = v->x[QS_RIGID_VX + i];
+    }
+    for (int i = 0; i < 4; i++) {
+        out->quat[i] = v->x[QS_RIGID_QW + i];
+        out->omega_rad_s[i] = v->x[QS_RIGID_OMEGA1 + i];
+        out->spin[i] = v->m.rigid.mixer.spin[i] > 0 ? 1 : -1;
+    }
+    return QS_OK;
+}
+
 qs_err qs_vehicle_sense(const qs_vehicle *v, const qs_sensors *s, qs_sensor_sample *out)
 {
     if (v == NULL || s == NULL || out == NULL || v->model != QS_MODEL_RIGID)
         return QS_ERR_ARG;
-    qs_scalar f_b[3];
-    qs_rigid_specific_force(&v->m.rigid, &v->contact, v->x, f_b);
-    qs_sensors_sample(s, v->steps, &v->x[QS_RIGID_P], f_b, v->x[QS_RIGID_Z], out);
+    qs_sensor_truth t;
+    (void)qs_vehicle_truth(v, &t);
+    qs_sensors_read(s, &t, out);
     return QS_OK;
 }

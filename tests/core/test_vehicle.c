@@ -7,6 +7,7 @@
  * mixer's closed form).
  */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "qs/vehicle.h"
@@ -320,6 +321,69 @@ static void test_rotor_gains(void)
     QS_CHECK_INT(qs_vehicle_set_rotor_gains(&v, &f, nan_gain), QS_ERR_ARG);
 }
 
+/*
+ * The supply. x500 with a real 4S pack (5 Ah, 20 mOhm, eta 0.75), ideal motors at full
+ * command in free flight: the first step runs at omega_max (full pack, no load yet: V =
+ * V_full); its shaft power P = sum d_i Omega^3 loads the pack, V_1 = (V_oc + sqrt(V_oc^2 -
+ * 4 R P / eta)) / 2, and the next step's speed is omega_max V_1 / V_full; as the pack
+ * drains, full throttle sags further. An ideal supply reports V_full and P / (eta V_full).
+ */
+static void test_battery_sag(void)
+{
+    qs_params p;
+    QS_CHECK_INT(qs_params_preset("x500", &p), QS_OK);
+    p.motor_tau_up_s = p.motor_tau_down_s = 0;
+    static qs_vehicle ideal;
+    qs_frame f;
+    QS_CHECK_INT(qs_frame_from_params(&p, &f), QS_OK);
+    const qs_vehicle_opts o = { .no_ground = true };
+    QS_CHECK_INT(qs_vehicle_init_opts(&ideal, QS_MODEL_RIGID, &p, &f, QS_K(0.001), &o), QS_OK);
+    /* The full cell of the curve (ArduPilot SIM_Battery's table, qs/battery.h): 4.173 V. */
+    const double wmax = (double)p.omega_max_rad_s, d = 1.36777e-7, vfull = 4.0 * 4.173;
+    QS_CHECK(!ideal.sag);
+    const qs_scalar full[4] = { p.omega_max_rad_s, p.omega_max_rad_s, p.omega_max_rad_s,
+                                p.omega_max_rad_s };
+    QS_CHECK_INT(qs_vehicle_step(&ideal, full), QS_OK);
+    qs_scalar volts, amps;
+    qs_vehicle_supply(&ideal, &volts, &amps);
+    const double shaft = 4.0 * d * wmax * wmax * wmax;
+    QS_CHECK_REL(qs_vehicle_shaft_power_w(&ideal), shaft, 1e-6);
+    QS_CHECK_REL(volts, vfull, 1e-6);
+    QS_CHECK_REL(amps, shaft / 0.75 / vfull, 1e-6);
+    printf("ideal 4S supply at full throttle: %.3f V, %.3f A (shaft %.1f W)\n", (double)volts,
+           (double)amps, shaft);
+
+    p.battery_capacity_ah = QS_K(5.0);
+    p.battery_resistance_ohm = QS_K(0.02);
+    static qs_vehicle v;
+    QS_CHECK_INT(qs_vehicle_init_opts(&v, QS_MODEL_RIGID, &p, &f, QS_K(0.001), &o), QS_OK);
+    QS_CHECK(v.sag);
+    QS_CHECK_REL(qs_battery_cell_ocv_v(1), 4.173, 1e-6);
+    QS_CHECK_INT(qs_vehicle_step(&v, full), QS_OK);
+    QS_CHECK_REL(v.x[QS_RIGID_OMEGA1], wmax, 1e-12);
+    const double pe = shaft / 0.75, voc = vfull; /* the step's soc: 1 */
+    const double v1 = (voc + sqrt(voc * voc - 4 * 0.02 * pe)) / 2;
+    QS_CHECK_REL(v.battery.voltage_v, v1, 1e-6);
+    QS_CHECK_REL(v.battery.current_a, pe / v1, 1e-6);
+    QS_CHECK_INT(qs_vehicle_step(&v, full), QS_OK);
+    QS_CHECK_REL(v.x[QS_RIGID_OMEGA1], wmax * v1 / vfull, 1e-6);
+    /* Two minutes at full throttle (from 100 m up, free fall is not a concern here): the
+       pack sags, the rotors with it. */
+    double w_first = (double)v.x[QS_RIGID_OMEGA1];
+    for (int k = 0; k < 120000; k++)
+        QS_CHECK_INT(qs_vehicle_step(&v, full), QS_OK);
+    qs_vehicle_supply(&v, &volts, &amps);
+    printf("5 Ah 4S at full throttle: %.3f V -> %.3f V after 120 s (soc %.3f), rotor %.1f -> "
+           "%.1f rad/s, %.2f A\n", v1, (double)volts, (double)v.battery.soc, w_first,
+           (double)v.x[QS_RIGID_OMEGA1], (double)amps);
+    QS_CHECK((double)v.x[QS_RIGID_OMEGA1] < w_first);
+    QS_CHECK(v.battery.soc < 1 && v.battery.soc > 0);
+    /* The speed follows the last step's voltage exactly. */
+    const double scale = (double)v.battery.voltage_v / vfull;
+    QS_CHECK_INT(qs_vehicle_step(&v, full), QS_OK);
+    QS_CHECK_REL(v.x[QS_RIGID_OMEGA1], wmax * scale, 1e-6);
+}
+
 int main(void)
 {
     test_guard_nan(QS_MODEL_PAPER);
@@ -331,5 +395,6 @@ int main(void)
     test_ic_envelope();
     test_ground_start();
     test_rotor_gains();
+    test_battery_sag();
     return qs_test_finish("test_vehicle");
 }

@@ -13,6 +13,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "qs/battery.h"
 #include "qs/error.h"
 #include "qs/mixer.h"
 #include "qs/model_paper.h"
@@ -119,6 +120,11 @@ typedef struct qs_vehicle {
     uint32_t cmd_clamped;      /* rotor commands above omega_max_rad_s: taken as omega_max */
     qs_wind wind;              /* rigid model: the air it flies in (mean wind, turbulence);
                                   its wind_w_m_s is the next step's */
+    qs_battery battery;        /* the supply: ideal unless battery_capacity_ah > 0 */
+    bool sag;                  /* a real pack (battery_capacity_ah > 0 and cells): each
+                                  command is scaled by V / V_full, the pack discharged */
+    qs_scalar dt_s;            /* the step */
+    qs_scalar rotor_d_n_m_s2[QS_ROTOR_COUNT]; /* d_i, for the motors' shaft power */
 } qs_vehicle;
 
 /*
@@ -212,7 +218,8 @@ qs_err qs_vehicle_set_rotor_gains(qs_vehicle *v, const qs_frame *f,
                                   const qs_scalar gain[QS_ROTOR_COUNT]);
 
 /*
- * Sensor readings of the current state (sensors s, sample number v->steps).
+ * Sensor readings of the current state (qs_sensors_read of qs_vehicle_truth: the plain
+ * sample of step v->steps, or with IMU realism the output s was last updated to).
  * The rigid model only: QS_ERR_ARG for the paper model, whose angles are not an attitude.
  */
 qs_err qs_vehicle_sense(const qs_vehicle *v, const qs_sensors *s, qs_sensor_sample *out);
@@ -220,12 +227,31 @@ qs_err qs_vehicle_sense(const qs_vehicle *v, const qs_sensors *s, qs_sensor_samp
 /*
  * One step with rotor speed commands omega_cmd_rad_s[4] (steady-state targets in
  * [0, omega_max]; a NaN or negative command is taken as 0 and counted in cmd_invalid, one
- * above omega_max as omega_max, counted in cmd_clamped). Then the divergence guard: QS_OK,
+ * above omega_max as omega_max, counted in cmd_clamped). With a real battery (v->sag) each
+ * command is scaled by the pack's V / V_full of the last step (a motor's speed follows its
+ * supply voltage), and the pack is discharged by the motors' power after the step; the
+ * turbulence, if any, then moves on to the next step's wind. Then the divergence guard: QS_OK,
  * or QS_ERR_DIVERGED when this step tripped it (v->guard says which state, v->x holds the
  * failed step's result, v->steps stays at the last good step: a caller that needs the last
  * good state keeps a copy) or when it had tripped before (nothing done).
  */
 qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT]);
+
+/*
+ * The motors' shaft power now, sum_i d_i Omega_i^3 (W): the rotors' drag torque times their
+ * speed (the battery's load, qs/battery.h).
+ */
+qs_scalar qs_vehicle_shaft_power_w(const qs_vehicle *v);
+
+/*
+ * The supply now: a real pack's terminal voltage and current over the last step; an ideal
+ * supply's V_full and the current of the present power, P / (eta V_full); 0 and 0 without
+ * cells.
+ */
+void qs_vehicle_supply(const qs_vehicle *v, qs_scalar *volts_v, qs_scalar *amps_a);
+
+/* The true values the sensors sample at the present step (rigid model; QS_ERR_ARG else). */
+qs_err qs_vehicle_truth(const qs_vehicle *v, qs_sensor_truth *out);
 
 /*
  * The rate envelope, for a loop to call after each step (host platforms do; a firmware
