@@ -69,16 +69,22 @@ static void plain_imu(const qs_sensors *s, uint64_t step, const qs_scalar rate_r
     }
 }
 
+/* The plain barometer of step step (qs_sensors_sample's). */
+static qs_scalar plain_baro(const qs_sensors *s, uint64_t step, qs_scalar z_m)
+{
+    double n[2] = { 0 };
+    if (s->baro_noise_pa > 0)
+        qs_sensors_gauss2(s->seed, step, 3, n);
+    return (qs_scalar)(qs_isa_pressure_pa(s->baro_alt0_m + (double)z_m) +
+                       (double)s->baro_bias_pa + s->baro_noise_pa * n[0]);
+}
+
 void qs_sensors_sample(const qs_sensors *s, uint64_t step, const qs_scalar rate_rad_s[3],
                        const qs_scalar specific_force_m_s2[3], qs_scalar z_m,
                        qs_sensor_sample *out)
 {
-    double n[2] = { 0 };
     plain_imu(s, step, rate_rad_s, specific_force_m_s2, out->gyro_rad_s, out->accel_m_s2);
-    if (s->baro_noise_pa > 0)
-        qs_sensors_gauss2(s->seed, step, 3, n);
-    out->baro_pa = (qs_scalar)(qs_isa_pressure_pa(s->baro_alt0_m + (double)z_m) +
-                               (double)s->baro_bias_pa + s->baro_noise_pa * n[0]);
+    out->baro_pa = plain_baro(s, step, z_m);
 }
 
 /* ---- realism ---- */
@@ -417,9 +423,9 @@ void qs_sensors_update(qs_sensors *s, const qs_sensor_truth *t)
 void qs_sensors_read(const qs_sensors *s, const qs_sensor_truth *t, qs_sensor_sample *out)
 {
     double b[3];
-    qs_sensors_sample(s, t->step, t->rate_rad_s, t->specific_force_m_s2, t->pos_m[2], out);
     field_body(s, t->quat, b);
     if (!s->realism) {
+        qs_sensors_sample(s, t->step, t->rate_rad_s, t->specific_force_m_s2, t->pos_m[2], out);
         for (int i = 0; i < 3; i++) {
             out->mag_t[i] = (qs_scalar)(b[i] + (double)s->mag_bias_t[i]);
             out->gps_pos_m[i] = t->pos_m[i];
@@ -427,6 +433,7 @@ void qs_sensors_read(const qs_sensors *s, const qs_sensor_truth *t, qs_sensor_sa
         }
         return;
     }
+    out->baro_pa = plain_baro(s, t->step, t->pos_m[2]);
     for (int i = 0; i < 3; i++) {
         if (s->have_output) {
             out->gyro_rad_s[i] = s->out_gyro_rad_s[i];
