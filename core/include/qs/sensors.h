@@ -146,11 +146,12 @@ void qs_sensors_init(qs_sensors *s, const qs_params *p, uint64_t seed);
 /*
  * The full set from validated p, seed and the physics step dt_s (> 0): plain sample plus
  * the realism above. QS_ERR_ARG for NULL, dt_s <= 0 or not finite, or a realism key
- * outside its envelope (negative, not finite, imu_decimation not whole); QS_ERR_RANGE
+ * negative or not finite (or imu_decimation not whole; the envelope's upper limits are
+ * qs_params_validate's); QS_ERR_RANGE
  * when imu_rate_hz or gps_rate_hz is above 1 / dt_s (rate dt > 1 + QS_SENSORS_RATE_TOL:
  * the physics step cannot sample that fast) or the GPS would hold more than QS_GPS_FIXES
- * fixes in flight (gps_rate_hz 0, every step, with gps_latency_s above 30 steps). On an
- * error s is left as qs_sensors_init leaves it (realism off).
+ * fixes in flight (gps_rate_hz 0, every step, with gps_latency_s above 30 steps). On any
+ * error but a NULL, s is left as qs_sensors_init leaves it (realism off).
  */
 qs_err qs_sensors_setup(qs_sensors *s, const qs_params *p, uint64_t seed, qs_scalar dt_s);
 
