@@ -18,9 +18,12 @@ static const char paper_header[] =
 static const char rigid_header[] =
     "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,p_rad_s,q_rad_s,"
     "r_rad_s,omega1_rad_s,omega2_rad_s,omega3_rad_s,omega4_rad_s,acc_x_m_s2,acc_y_m_s2,"
-    "acc_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,baro_pa\n";
+    "acc_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,baro_pa,mag_x_t,mag_y_t,mag_z_t,"
+    "gps_x_m,gps_y_m,gps_z_m,gps_vx_m_s,gps_vy_m_s,gps_vz_m_s,wind_x_m_s,wind_y_m_s,wind_z_m_s,"
+    "battery_v,battery_a\n";
 enum { P_T = 0, P_DPHI = 8, P_OMEGA1 = 13 };
-enum { R_VZ = 6, R_P = 14, R_OMEGA1 = 17, R_ACC_X = 21, R_GYRO_Z = 26 };
+enum { R_VZ = 6, R_P = 14, R_OMEGA1 = 17, R_ACC_X = 21, R_GYRO_Z = 26,
+       R_FAULTS = 42 /* after battery_a, the last of the rigid header */ };
 
 static char p_file[400], p_file2[400];
 static const char O0[] = "0,0,0,0";
@@ -347,9 +350,9 @@ static void test_faults(void)
     QS_CHECK(c.header_ok && c.well_formed);
     QS_CHECK_INT(c.rows, 13);
     if (c.rows == 13) {
-        QS_CHECK(at(&c, 3, R_GYRO_Z) != 0.25 && at(&c, 3, 28) == 0);
+        QS_CHECK(at(&c, 3, R_GYRO_Z) != 0.25 && at(&c, 3, R_FAULTS) == 0);
         QS_CHECK(at(&c, 4, R_GYRO_Z) == 0.25 && at(&c, 12, R_GYRO_Z) == 0.25);
-        QS_CHECK(at(&c, 4, 28) == (double)(1u << 22 | 1u << 31));
+        QS_CHECK(at(&c, 4, R_FAULTS) == (double)(1u << 22 | 1u << 31));
         QS_CHECK(at(&c, 5, R_ACC_X + 2) == 5.0); /* hovering: 9.8 m/s^2 clipped to 5 */
     }
     csv_free(&c);

@@ -16,11 +16,13 @@
  */
 #include "cli_harness.h"
 
-#define NCOLS 28
+#define NCOLS 42
 static const char csv_header[] =
     "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,p_rad_s,q_rad_s,"
     "r_rad_s,omega1_rad_s,omega2_rad_s,omega3_rad_s,omega4_rad_s,acc_x_m_s2,acc_y_m_s2,"
-    "acc_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,baro_pa\n";
+    "acc_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,baro_pa,mag_x_t,mag_y_t,mag_z_t,"
+    "gps_x_m,gps_y_m,gps_z_m,gps_vx_m_s,gps_vy_m_s,gps_vz_m_s,wind_x_m_s,wind_y_m_s,wind_z_m_s,"
+    "battery_v,battery_a\n";
 enum {
     COL_T = 0,
     COL_X = 1,
@@ -41,7 +43,13 @@ enum {
     COL_ACC_X = 21,
     COL_ACC_Z = 23,
     COL_GYRO_X = 24,
-    COL_BARO = 27
+    COL_BARO = 27,
+    COL_MAG_X = 28,
+    COL_GPS_X = 31,
+    COL_GPS_VX = 34,
+    COL_WIND_X = 37,
+    COL_BATTERY_V = 40,
+    COL_BATTERY_A = 41
 };
 
 /* paper-table1 values the checks are computed from. */
@@ -97,7 +105,7 @@ static void test_format(void)
         QS_CHECK_NEAR(at(&c, i, COL_T), 0.001 * (double)i, 1e-15);
         QS_CHECK(at(&c, i, COL_OMEGA1) == 800.0);
     }
-    /* Every data line has 27 commas, like the header. */
+    /* Every data line has 41 commas, like the header. */
     size_t bad = 0;
     for (size_t i = 0; i < c.rows; i++)
         bad += count_char(c.line[i], strlen(c.line[i]), ',') != NCOLS - 1;
@@ -135,13 +143,27 @@ static void test_free_fall(void)
             eacc = fmax(eacc, fabs(at(&c, i, COL_ACC_X + k)));
         ebaro = fmax(ebaro, fabs(at(&c, i, COL_BARO) - isa(z)) / isa(z));
         /* x, y, vx, vy, attitude, rates, rotors, gyro: untouched. */
-        for (size_t k = 0; k < NCOLS - 1; k++) {
+        for (size_t k = 0; k < COL_BARO; k++) {
             if (k == COL_T || k == COL_Z || k == COL_VZ || k == COL_QW ||
                 (k >= COL_ACC_X && k < COL_ACC_X + 3))
                 continue;
             eother = fmax(eother, fabs(at(&c, i, k)));
         }
         QS_CHECK(at(&c, i, COL_QW) == 1.0);
+        /* The ideal GPS is the truth; the magnetometer, level and facing north, reads the
+           presets' field (50 uT, 60 deg down, no declination): (B cos I, 0, -B sin I) in
+           the z-up body frame; still air; the ideal 4S supply at 4 x 4.173 V (ArduPilot's
+           full cell), no current with the rotors stopped. */
+        for (size_t k = 0; k < 3; k++) {
+            eother = fmax(eother, fabs(at(&c, i, COL_GPS_X + k) - at(&c, i, COL_X + k)));
+            eother = fmax(eother, fabs(at(&c, i, COL_GPS_VX + k) - at(&c, i, COL_VX + k)));
+            eother = fmax(eother, fabs(at(&c, i, COL_WIND_X + k)));
+        }
+        QS_CHECK_NEAR(at(&c, i, COL_MAG_X), 5e-5 * 0.5, 1e-15);
+        QS_CHECK_NEAR(at(&c, i, COL_MAG_X + 1), 0, 1e-15);
+        QS_CHECK_NEAR(at(&c, i, COL_MAG_X + 2), -5e-5 * sqrt(0.75), 1e-15);
+        QS_CHECK_NEAR(at(&c, i, COL_BATTERY_V), 4 * 4.173, tol(1e-12, 1e-5));
+        QS_CHECK(at(&c, i, COL_BATTERY_A) == 0.0);
     }
     if (c.rows == 501)
         QS_CHECK_NEAR(at(&c, 500, COL_Z), -0.5 * G * 0.25, tol(1e-12, 1e-5));

@@ -369,8 +369,22 @@ int cmd_run(int argc, char **argv)
                              "ground on it may start at most %.3g m deep (M g / k, the whole weight "
                              "on one point): start higher, or --no-ground",
                         (double)depth, (double)limit);
-    qs_sensors sensors;
-    qs_sensors_init(&sensors, &p, seed);
+    static qs_sensors sensors; /* with its GPS ring, large: static keeps it off the stack */
+    if (qs_sensors_setup(&sensors, &p, seed, (qs_scalar)dt) != QS_OK) {
+        /* The sensors sample at the physics steps; the GPS holds at most 31 fixes in flight. */
+        const double rate = 1.0 / dt;
+        const char *key = (double)p.imu_rate_hz * dt > 1.0 + 1e-6 ? "imu_rate_hz"
+                          : (double)p.gps_rate_hz * dt > 1.0 + 1e-6 ? "gps_rate_hz" : NULL;
+        if (key != NULL)
+            return cli_fail(CMD, "%s %g is above the physics rate 1/dt = %g Hz (the sensors "
+                                 "sample at the model's steps)",
+                            key, key[0] == 'i' ? (double)p.imu_rate_hz : (double)p.gps_rate_hz,
+                            rate);
+        return cli_fail(CMD, "gps_latency_s %g keeps more than %d GPS fixes in flight at %g Hz "
+                             "(gps_rate_hz 0 is every step): lower the latency or the rate",
+                        (double)p.gps_latency_s, QS_GPS_FIXES - 1,
+                        p.gps_rate_hz > 0 ? (double)p.gps_rate_hz : rate);
+    }
 
     /* Every input is valid: only now touch the output. */
     posix_out out;

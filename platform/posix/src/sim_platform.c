@@ -52,7 +52,9 @@ void posix_csv_header(FILE *f, qs_model_id id, bool with_faults)
     if (id == QS_MODEL_RIGID)
         fputs("t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,"
               "p_rad_s,q_rad_s,r_rad_s,omega1_rad_s,omega2_rad_s,omega3_rad_s,omega4_rad_s,"
-              "acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,baro_pa",
+              "acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,baro_pa,"
+              "mag_x_t,mag_y_t,mag_z_t,gps_x_m,gps_y_m,gps_z_m,gps_vx_m_s,gps_vy_m_s,gps_vz_m_s,"
+              "wind_x_m_s,wind_y_m_s,wind_z_m_s,battery_v,battery_a",
               f);
     else
         fputs("t_s,x_m,vx_m_s,y_m,vy_m_s,z_m,vz_m_s,phi_rad,dphi_rad_s,theta_rad,dtheta_rad_s,"
@@ -101,12 +103,24 @@ void posix_csv_row(FILE *f, const qs_vehicle *v, const qs_sensors *s, const hal_
     put_values(f, smp.accel_m_s2, 3);
     put_values(f, smp.gyro_rad_s, 3);
     put_values(f, &smp.baro_pa, 1);
+    put_values(f, smp.mag_t, 3);
+    put_values(f, smp.gps_pos_m, 3);
+    put_values(f, smp.gps_vel_m_s, 3);
+    put_values(f, v->m.rigid.wind_w_m_s, 3);
+    qs_scalar supply[2];
+    qs_vehicle_supply(v, &supply[0], &supply[1]);
+    put_values(f, supply, 2);
     end_row(f, faults);
 }
 
 int posix_sim_publish(void *context, const qs_vehicle *v)
 {
     posix_sim *sim = context;
+    if (sim->sensors != NULL && sim->sensors->realism) {
+        qs_sensor_truth t;
+        if (qs_vehicle_truth(v, &t) == QS_OK)
+            qs_sensors_update(sim->sensors, &t);
+    }
     if (sim->out == NULL)
         return 0;
     if (v->steps % sim->every == 0 || v->steps == sim->total_steps) {

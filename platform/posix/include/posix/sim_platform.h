@@ -24,7 +24,8 @@ typedef struct posix_sim {
     bool has_input;        /* false: read_input reports nothing new */
     const hal_script *script; /* an ESC script (bound to dt): inputs follow it instead */
     size_t script_cursor;
-    const qs_sensors *sensors; /* sensor columns of the rigid model's CSV */
+    qs_sensors *sensors;   /* sensor columns of the rigid model's CSV; with IMU realism
+                              updated every step by the publish callback */
     const hal_faults *faults;  /* injected faults: IMU faults on the sensor columns and a last
                                   column `faults` (the active mask); NULL: none */
     const qs_vehicle *vehicle; /* its step count is the clock */
@@ -43,14 +44,15 @@ void posix_csv_header(FILE *f, qs_model_id id, bool with_faults);
 
 /*
  * One CSV row of v at t = v->steps * dt_s, every value as %.17g. The rigid model's row
- * adds Euler angles and the sensors' readings (s; NULL reads as ideal sensors at sea level)
- * with the IMU faults of faults applied; with faults (may be NULL) the active-fault mask
- * last, as a whole number.
+ * adds Euler angles, the sensors' readings (s; NULL reads as ideal sensors at sea level)
+ * with the IMU faults of faults applied, the wind and the supply; with faults (may be
+ * NULL) the active-fault mask last, as a whole number.
  */
 void posix_csv_row(FILE *f, const qs_vehicle *v, const qs_sensors *s, const hal_faults *faults,
                    double dt_s);
 
-/* The publish callback: writes the row when the step is due. */
+/* The publish callback: advances the sensors (with IMU realism) and writes the row when the
+   step is due. Called at step 0 and after every step. */
 int posix_sim_publish(void *context, const qs_vehicle *v);
 
 /* Write v's row unless it was the last one written (a run that stops early ends with it). */
