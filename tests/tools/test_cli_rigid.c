@@ -66,7 +66,8 @@ static const double X500_M = 2.0643077, X500_B = 8.54858e-6, X500_GEAR_Y = 0.132
 
 static char p_pwm_end[400], p_pwm[400], p_omega_end[400], p_omega[400]; /* good scripts */
 static char p_bad[400], p_bad_line3[420], p_missing[400];             /* bad ones */
-static char p_noise[400], p_alt[400], p_slow[400], p_stiff[400], p_nodrag[400];                    /* params files */
+static char p_noise[400], p_alt[400], p_slow[400], p_stiff[400], p_nodrag[400];
+static char p_gust[400], p_imu[400], p_fast_imu[400], p_gps_late[400], p_pack[400];                    /* params files */
 static char p_end_frac[400], p_far[400]; /* scripts whose length the run cannot take */
 
 /* Tolerances that are round-off only: for double, or for float. */
@@ -727,6 +728,94 @@ static void test_noise(void)
     result_free(&r3);
 }
 
+/*
+ * The effects through `run` (README "Effects"): x500 hovering in a gusty wind reads the
+ * rotor drag on its accelerometer, a_x = 4 c_r Omega wind_x / M at t = 0 (at rest, level, no
+ * rate); the wind columns follow the seed; an IMU at 250 Hz holds its output for 4 steps and
+ * a GPS at 10 Hz with 0.2 s latency reports the position of 0.2 s before; a real pack makes
+ * the next step's rotor speed the command times V / V_full of the last; sample rates above
+ * the physics rate and a GPS latency beyond its ring are refused.
+ */
+static void test_effects(void)
+{
+    const double om = 769.43, c_r = 8.06428e-5, m_x500 = 2.0643077;
+    const char *const g1[] = { "run", "--model", "rigid", "--params", p_gust, "--no-ground", "--ic", "z=50",
+                               "--omega", "769.43,769.43,769.43,769.43", "--duration", "0.5",
+                               "--seed", "1", NULL };
+    const char *const g2[] = { "run", "--model", "rigid", "--params", p_gust, "--no-ground", "--ic", "z=50",
+                               "--omega", "769.43,769.43,769.43,769.43", "--duration", "0.5",
+                               "--seed", "2", NULL };
+    result r1 = run_q(g1), r1b = run_q(g1), r2 = run_q(g2);
+    QS_CHECK(r1.status == 0 && r1b.status == 0 && r2.status == 0);
+    QS_CHECK(r1.out_len == r1b.out_len && memcmp(r1.out, r1b.out, r1.out_len) == 0);
+    csv c1 = csv_parse(r1.out, r1.out_len), c2 = csv_parse(r2.out, r2.out_len);
+    QS_CHECK_INT(c1.rows, 501);
+    QS_CHECK_INT(c2.rows, 501);
+    if (c1.rows == 501 && c2.rows == 501) {
+        const double wx = at(&c1, 0, COL_WIND_X), wy = at(&c1, 0, COL_WIND_X + 1);
+        printf("  gusty wind: t = 0 wind (%.4f, %.4f) m/s, accel x %.6f (closed form %.6f) "
+               "m/s^2; seeds 1 and 2 at 0.5 s: wind x %.4f, %.4f\n", wx, wy,
+               at(&c1, 0, COL_ACC_X), 4 * c_r * om * wx / m_x500, at(&c1, 500, COL_WIND_X),
+               at(&c2, 500, COL_WIND_X));
+        QS_CHECK_REL(at(&c1, 0, COL_ACC_X), 4 * c_r * om * wx / m_x500, 1e-6);
+        QS_CHECK_REL(at(&c1, 0, COL_ACC_X + 1), 4 * c_r * om * wy / m_x500, 1e-6);
+        QS_CHECK(fabs(wx - 3.0) < 4.0 && fabs(wy + 1.0) < 4.0);
+        QS_CHECK(at(&c1, 500, COL_WIND_X) != at(&c2, 500, COL_WIND_X));
+        QS_CHECK(at(&c1, 500, COL_WIND_X) != at(&c1, 0, COL_WIND_X)); /* it changes */
+    }
+    csv_free(&c1);
+    csv_free(&c2);
+    result_free(&r1);
+    result_free(&r1b);
+    result_free(&r2);
+
+    csv c = run_csv(ARGS("run", "--model", "rigid", "--params", p_imu, "--no-ground", "--ic", "z=50,vx=2",
+                         "--omega", "769.43,769.43,769.43,769.43", "--duration", "1"));
+    QS_CHECK_INT(c.rows, 1001);
+    if (c.rows == 1001) {
+        size_t changes = 0, off_grid = 0, gps_bad = 0;
+        for (size_t i = 1; i < c.rows; i++) {
+            const bool changed = at(&c, i, COL_GYRO_X) != at(&c, i - 1, COL_GYRO_X);
+            changes += changed;
+            off_grid += changed && i % 4 != 0;
+            /* Reported from 0.2 s on: the fix taken at the last 100 ms mark 0.2 s before. */
+            if (i >= 200) {
+                const size_t taken = (i - 200) / 100 * 100;
+                gps_bad += at(&c, i, COL_GPS_X) != at(&c, taken, COL_X);
+            }
+        }
+        printf("  IMU at 250 Hz: %zu output changes in 1 s (%zu off the 4-step grid); GPS 10 Hz "
+               "0.2 s late: %zu rows differ from the truth it was taken at\n", changes, off_grid,
+               gps_bad);
+        QS_CHECK_INT(changes, 250);
+        QS_CHECK_INT(off_grid, 0);
+        QS_CHECK_INT(gps_bad, 0);
+    }
+    csv_free(&c);
+
+    const double vfull = 4 * 4.173;
+    c = run_csv(ARGS("run", "--model", "rigid", "--params", p_pack, "--no-ground", "--ic", "z=50", "--omega",
+                     "1000,1000,1000,1000", "--duration", "0.2"));
+    QS_CHECK_INT(c.rows, 201);
+    if (c.rows == 201) {
+        double worst = 0;
+        for (size_t i = 2; i < c.rows; i++)
+            worst = fmax(worst, fabs(at(&c, i, COL_OMEGA1) -
+                                     1000.0 * at(&c, i - 1, COL_BATTERY_V) / vfull));
+        printf("  0.5 Ah 4S at full throttle: %.3f V, %.2f A at 0.2 s, rotor %.2f rad/s; "
+               "|omega - cmd V / V_full| <= %.2g\n", at(&c, 200, COL_BATTERY_V),
+               at(&c, 200, COL_BATTERY_A), at(&c, 200, COL_OMEGA1), worst);
+        QS_CHECK(worst < 1e-9);
+        QS_CHECK(at(&c, 200, COL_BATTERY_V) < vfull - 1.0); /* I R of ~35 A on 50 mOhm */
+    }
+    csv_free(&c);
+
+    RUN_ERR(ARGS("--model", "rigid", "--params", p_fast_imu, "--omega", "0,0,0,0"),
+            "imu_rate_hz 2000 is above the physics rate 1/dt = 1000 Hz");
+    RUN_ERR(ARGS("--model", "rigid", "--params", p_gps_late, "--omega", "0,0,0,0"),
+            "gps_latency_s 0.1 keeps more than 31 GPS fixes in flight at 1000 Hz");
+}
+
 static void test_frames(void)
 {
     const double H = hover_speed();
@@ -836,6 +925,11 @@ static bool setup(void)
     snprintf(p_slow, sizeof p_slow, "%s/slow.params", scratch);
     snprintf(p_stiff, sizeof p_stiff, "%s/stiff.params", scratch);
     snprintf(p_nodrag, sizeof p_nodrag, "%s/nodrag.params", scratch);
+    snprintf(p_gust, sizeof p_gust, "%s/gust.params", scratch);
+    snprintf(p_imu, sizeof p_imu, "%s/imu.params", scratch);
+    snprintf(p_fast_imu, sizeof p_fast_imu, "%s/fast_imu.params", scratch);
+    snprintf(p_gps_late, sizeof p_gps_late, "%s/gps_late.params", scratch);
+    snprintf(p_pack, sizeof p_pack, "%s/pack.params", scratch);
     snprintf(p_end_frac, sizeof p_end_frac, "%s/end_frac.script", scratch);
     snprintf(p_far, sizeof p_far, "%s/far.script", scratch);
     return write_str(p_pwm_end, "# ESC script\n"
@@ -858,6 +952,14 @@ static bool setup(void)
            write_str(p_slow, "rate_max_rad_s = 2\n") &&
            write_str(p_stiff, "ground_stiffness_n_m = 1e7\n") &&
            write_str(p_nodrag, "rotor_drag_n_s2_m = 0\n") &&
+           write_str(p_gust, "wind_x_m_s = 3\nwind_y_m_s = -1\nturb_sigma_u_m_s = 1\n"
+                             "turb_sigma_v_m_s = 1\nturb_sigma_w_m_s = 0.5\n") &&
+           write_str(p_imu, "imu_rate_hz = 250\ngyro_noise_density_rad_s_rthz = 0.001\n"
+                            "gps_rate_hz = 10\ngps_latency_s = 0.2\n") &&
+           write_str(p_fast_imu, "imu_rate_hz = 2000\n") &&
+           write_str(p_gps_late, "gps_latency_s = 0.1\n") &&
+           write_str(p_pack, "battery_capacity_ah = 0.5\nbattery_resistance_ohm = 0.05\n"
+                             "motor_tau_up_s = 0\nmotor_tau_down_s = 0\n") &&
            write_str(p_end_frac, "0 omega 0 0 0 0\n0.0015 end\n") &&
            write_str(p_far, "1e30 omega 0 0 0 0\n");
 }
@@ -892,6 +994,7 @@ int main(int argc, char **argv)
     test_script_lengths();
     test_conflicts();
     test_noise();
+    test_effects();
     test_frames();
     test_default_vehicle();
     teardown();

@@ -370,7 +370,8 @@ int cmd_run(int argc, char **argv)
                              "on one point): start higher, or --no-ground",
                         (double)depth, (double)limit);
     static qs_sensors sensors; /* with its GPS ring, large: static keeps it off the stack */
-    if (qs_sensors_setup(&sensors, &p, seed, (qs_scalar)dt) != QS_OK) {
+    qs_sensors_init(&sensors, &p, seed);
+    if (rigid && qs_sensors_setup(&sensors, &p, seed, (qs_scalar)dt) != QS_OK) {
         /* The sensors sample at the physics steps; the GPS holds at most 31 fixes in flight. */
         const double rate = 1.0 / dt;
         const char *key = (double)p.imu_rate_hz * dt > 1.0 + 1e-6 ? "imu_rate_hz"
