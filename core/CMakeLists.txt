@@ -24,7 +24,8 @@ add_library(qs_core STATIC
   src/linalg.c
   src/linearize.c
   src/trim.c
-  src/vehicle.c)
+  src/vehicle.c
+  src/vehicle_effects.c)
 target_include_directories(qs_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/include)

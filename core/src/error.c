@@ -28,6 +28,8 @@ const char *qs_strerror(int code)
     case QS_ERR_DIVERGED: return "the state diverged (not finite, or beyond 1e9 in SI units)";
     case QS_ERR_SPIN: return "must be +1 (counter-clockwise from above) or -1 (clockwise)";
     case QS_ERR_NOT_WHOLE: return "must be a whole number";
+    case QS_ERR_NO_EFFECTS:
+        return "wind, turbulence or a battery asked for, and the vehicle links no effects";
     }
     return "unknown error";
 }

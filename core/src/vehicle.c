@@ -73,8 +73,12 @@ qs_err qs_vehicle_init_opts(qs_vehicle *v, qs_model_id id, const qs_params *p,
 {
     if (id != QS_MODEL_PAPER && id != QS_MODEL_RIGID)
         return v == NULL || p == NULL || f == NULL ? QS_ERR_ARG : QS_ERR_UNKNOWN_NAME;
+    qs_vehicle_opts o = { .no_ground = false };
+    if (opts != NULL)
+        o = *opts;
+    o.effects = &qs_vehicle_effects;
     return qs_vehicle_init_class(v, id == QS_MODEL_RIGID ? &qs_model_rigid : &qs_model_paper, p,
-                                 f, dt_s, opts);
+                                 f, dt_s, &o);
 }
 
 qs_err qs_vehicle_init_class(qs_vehicle *v, const qs_model_class *cls, const qs_params *p,
@@ -94,16 +98,20 @@ qs_err qs_vehicle_init_class(qs_vehicle *v, const qs_model_class *cls, const qs_
         err = qs_rotor_lag_init(&v->lag, p);
     if (err == QS_OK)
         err = cls->init(v, p, f, ground);
-    if (err == QS_OK)
-        err = qs_wind_init(&v->wind, p, dt_s, opts != NULL ? opts->seed : 0);
-    if (err == QS_OK)
-        err = qs_battery_init(&v->battery, p);
-    v->sag = !v->battery.ideal && v->battery.cells > 0;
     v->dt_s = dt_s;
     for (int i = 0; i < QS_ROTOR_COUNT; i++)
         v->rotor_d_n_m_s2[i] = f->rotor[i].drag_coeff_n_m_s2;
-    if (err == QS_OK && cls->id == QS_MODEL_RIGID)
-        memcpy(v->m.rigid.wind_w_m_s, v->wind.wind_w_m_s, sizeof v->wind.wind_w_m_s);
+    v->fx = opts != NULL ? opts->effects : NULL;
+    if (err == QS_OK && v->fx != NULL) {
+        err = v->fx->init(v, p, dt_s, opts->seed);
+    } else if (err == QS_OK) {
+        /* Without the effects: still air and no supply, and nothing that asks otherwise. */
+        const bool wind = p->wind_x_m_s != 0 || p->wind_y_m_s != 0 || p->wind_z_m_s != 0;
+        const bool turb = p->turb_sigma_u_m_s > 0 || p->turb_sigma_v_m_s > 0 ||
+                          p->turb_sigma_w_m_s > 0;
+        if (wind || turb || p->battery_capacity_ah > 0)
+            err = QS_ERR_NO_EFFECTS;
+    }
     if (err == QS_OK && (opts == NULL || !opts->no_step_check))
         err = qs_step_check(p, f, cls->id == QS_MODEL_RIGID, ground, dt_s, NULL);
     return err;
@@ -290,14 +298,6 @@ static __attribute__((noinline)) void mend_commands(qs_vehicle *v, const qs_scal
     }
 }
 
-/* The turbulence's next value, for the next step. Out of line: off by default. */
-static __attribute__((noinline)) void next_wind(qs_vehicle *v)
-{
-    qs_wind_step(&v->wind);
-    if (v->model == QS_MODEL_RIGID)
-        memcpy(v->m.rigid.wind_w_m_s, v->wind.wind_w_m_s, sizeof v->wind.wind_w_m_s);
-}
-
 qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT])
 {
     if (v->guard.tripped)
@@ -316,7 +316,8 @@ qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_C
     }
     qs_scalar sagged[QS_ROTOR_COUNT];
     if (v->sag) {
-        const qs_scalar s = qs_battery_speed_scale(&v->battery);
+        /* A motor's speed follows its supply: V / V_full of the last step. */
+        const qs_scalar s = v->battery.voltage_v * v->battery.inv_v_full_1_v;
         for (int i = 0; i < QS_ROTOR_COUNT; i++)
             sagged[i] = cmd[i] * s;
         cmd = sagged;
@@ -327,10 +328,8 @@ qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_C
     if (!(sum <= QS_K(QS_GUARD_BOUND)))
         return trip(v);
     v->steps++;
-    if (v->wind.turbulent)
-        next_wind(v);
-    if (v->sag)
-        qs_battery_step(&v->battery, qs_vehicle_shaft_power_w(v), v->dt_s);
+    if (v->fx_step)
+        v->fx->after_step(v);
     return QS_OK;
 }
 

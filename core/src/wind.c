@@ -98,8 +98,6 @@ static void init_dryden2(qs_dryden2 *f, double sigma_m_s, double x, const double
         /* x so small it underflowed: the step adds no noise. */
         f->l11 = f->l21 = f->l22 = 0.0;
     }
-    f->c1 = WIND_SQRT3;
-    f->c2 = 1.0 - WIND_SQRT3;
     /* Stationary covariance sigma^2 [[1/2, 1/4], [1/4, 1/4]] (I_m at x = infinity): its
        Cholesky factor sigma [[1/sqrt2, 0], [1/(2 sqrt2), 1/(2 sqrt2)]]. */
     f->z1 = sigma_m_s * WIND_RSQRT2 * n[0];
@@ -108,7 +106,7 @@ static void init_dryden2(qs_dryden2 *f, double sigma_m_s, double x, const double
 
 static double dryden2_out(const qs_dryden2 *f)
 {
-    return f->c1 * f->z1 + f->c2 * f->z2;
+    return WIND_SQRT3 * f->z1 + (1.0 - WIND_SQRT3) * f->z2; /* y = sqrt(3) z1 + (1 - sqrt(3)) z2 */
 }
 
 static void dryden2_step(qs_dryden2 *f, const double n[2])
@@ -172,7 +170,6 @@ qs_err qs_wind_init(qs_wind *w, const qs_params *p, qs_scalar dt_s, uint64_t see
     w->stream = qs_rng_stream(seed, QS_RNG_STREAM_TURBULENCE);
     for (int i = 0; i < 3; i++) {
         w->mean_w_m_s[i] = mean[i];
-        w->sigma_m_s[i] = sigma[i];
     }
     /* Scaled by the larger component so that neither square under- or overflows. */
     const double ax = fabs(mean[0]), ay = fabs(mean[1]), m = ax > ay ? ax : ay;

@@ -255,7 +255,6 @@ static void test_coefficients(void)
                 worst[k] = e[k];
         }
         QS_CHECK(w.w.b == w.w.a * x);
-        QS_CHECK(w.w.c1 == sqrt(3.0) && w.w.c2 == 1.0 - sqrt(3.0));
         /* u: b = sigma sqrt(1 - a^2), 1 - a^2 = -expm1(-2 x_u) without cancellation. */
         const double xu = (double)dt * w.airspeed_m_s / w.length_m[0];
         QS_CHECK_REL(w.u_a, exp(-xu), 4e-16);
@@ -617,8 +616,9 @@ static void test_direction(void)
     p = make_params(3, 4, 0, 2, 1.5, 1, 10);
     QS_CHECK(qs_wind_init(&w, &p, QS_K(0.01), 6) == QS_OK);
     for (int k = 0; k < 1000; k++) {
-        const double gu = w.u_z, gv = w.v.c1 * w.v.z1 + w.v.c2 * w.v.z2,
-                     gw = w.w.c1 * w.w.z1 + w.w.c2 * w.w.z2;
+        const double s3 = sqrt(3.0);
+        const double gu = w.u_z, gv = s3 * w.v.z1 + (1.0 - s3) * w.v.z2,
+                     gw = s3 * w.w.z1 + (1.0 - s3) * w.w.z2;
         QS_CHECK_NEAR((double)w.wind_w_m_s[0] - 3.0, 0.6 * gu - 0.8 * gv, tol);
         QS_CHECK_NEAR((double)w.wind_w_m_s[1] - 4.0, 0.8 * gu + 0.6 * gv, tol);
         QS_CHECK_NEAR((double)w.wind_w_m_s[2], gw, tol);

@@ -26,7 +26,9 @@ typedef enum qs_err {
     QS_ERR_DIVERGED = -17,        /* the divergence guard tripped: a state not finite or beyond
                                      QS_GUARD_BOUND (qs/vehicle.h) */
     QS_ERR_SPIN = -18,            /* a rotor's spin must be +1 or -1 */
-    QS_ERR_NOT_WHOLE = -19        /* a count (cells, samples) must be a whole number */
+    QS_ERR_NOT_WHOLE = -19,       /* a count (cells, samples) must be a whole number */
+    QS_ERR_NO_EFFECTS = -20       /* the parameters ask for wind, turbulence or a battery, and
+                                     the vehicle was set up without its effects (qs/vehicle.h) */
 } qs_err;
 
 /* Short English description of code, never NULL ("unknown error" for other values). */

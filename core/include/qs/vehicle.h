@@ -84,6 +84,22 @@ typedef struct qs_rate_watch {
 struct qs_vehicle;
 
 /*
+ * The effects beyond the model that carry state of their own: the wind with its
+ * turbulence (qs/wind.h) and the battery (qs/battery.h), reached through this table so that
+ * an image links them only when it names them (as the models, below). qs_vehicle_init and
+ * qs_vehicle_init_opts take qs_vehicle_effects; qs_vehicle_init_class takes what
+ * qs_vehicle_opts.effects names (NULL: still air and no supply model; a parameter set that
+ * asks for wind, turbulence or a battery is then refused with QS_ERR_NO_EFFECTS).
+ */
+typedef struct qs_effects_class {
+    qs_err (*init)(struct qs_vehicle *v, const qs_params *p, qs_scalar dt_s, uint64_t seed);
+    /* After a step: the pack's discharge, the turbulence's next value. */
+    void (*after_step)(struct qs_vehicle *v);
+} qs_effects_class;
+
+extern const qs_effects_class qs_vehicle_effects; /* defined in vehicle_effects.c */
+
+/*
  * A model as the vehicle runs it: its init and its step, reached through this table so that
  * an image links only the models it names (qs_vehicle_init_class with &qs_model_rigid
  * carries no paper model; qs_vehicle_init by id carries both).
@@ -118,11 +134,13 @@ typedef struct qs_vehicle {
     qs_rate_watch rate_watch;  /* filled by qs_vehicle_watch_rate */
     uint32_t cmd_invalid;      /* rotor commands that were NaN or negative: taken as 0 */
     uint32_t cmd_clamped;      /* rotor commands above omega_max_rad_s: taken as omega_max */
+    const qs_effects_class *fx; /* the effects linked (NULL: none) */
     qs_wind wind;              /* rigid model: the air it flies in (mean wind, turbulence);
                                   its wind_w_m_s is the next step's */
     qs_battery battery;        /* the supply: ideal unless battery_capacity_ah > 0 */
     bool sag;                  /* a real pack (battery_capacity_ah > 0 and cells): each
                                   command is scaled by V / V_full, the pack discharged */
+    bool fx_step;              /* sag or turbulence: fx->after_step runs after each step */
     qs_scalar dt_s;            /* the step */
     qs_scalar rotor_d_n_m_s2[QS_ROTOR_COUNT]; /* d_i, for the motors' shaft power */
 } qs_vehicle;
@@ -143,6 +161,8 @@ typedef struct qs_vehicle_opts {
     bool no_step_check; /* for analyses that never step (linearisation): dt is not checked
                            against the stiff terms; such a vehicle must not be stepped */
     uint64_t seed;      /* the turbulence's seed (qs/wind.h); 0 is a seed like any other */
+    const qs_effects_class *effects; /* qs_vehicle_init_class: the effects to link (NULL:
+                                        none); the by-id inits take qs_vehicle_effects */
 } qs_vehicle_opts;
 
 /* qs_vehicle_init with options (opts may be NULL). */

@@ -45,7 +45,6 @@
 typedef struct qs_dryden2 {
     double a, b;        /* transition: z1' = a z1, z2' = b z1 + a z2 (b = a dt / T) */
     double l11, l21, l22; /* Cholesky factor of the process noise covariance */
-    double c1, c2;      /* output y = c1 z1 + c2 z2 */
     double z1, z2;      /* state */
 } qs_dryden2;
 
@@ -57,7 +56,6 @@ typedef struct qs_wind {
     double u_dir[2];           /* horizontal unit vector of u (world x, y) */
     double airspeed_m_s;       /* V */
     double length_m[3];        /* L_u, L_v, L_w */
-    double sigma_m_s[3];       /* sigma_u, sigma_v, sigma_w */
     double u_a, u_b, u_z;      /* u: z' = a z + b n, b = sigma_u sqrt(1 - a^2); z = gust u */
     qs_dryden2 v, w;
     qs_scalar wind_w_m_s[3];   /* mean + gust now, world: what the model flies in */
