@@ -67,7 +67,7 @@ static const double X500_M = 2.0643077, X500_B = 8.54858e-6, X500_GEAR_Y = 0.132
 static char p_pwm_end[400], p_pwm[400], p_omega_end[400], p_omega[400]; /* good scripts */
 static char p_bad[400], p_bad_line3[420], p_missing[400];             /* bad ones */
 static char p_noise[400], p_alt[400], p_slow[400], p_stiff[400], p_nodrag[400];
-static char p_gust[400], p_imu[400], p_fast_imu[400], p_gps_late[400], p_pack[400];                    /* params files */
+static char p_wind3[400], p_gust[400], p_imu[400], p_fast_imu[400], p_gps_late[400], p_pack[400];                    /* params files */
 static char p_end_frac[400], p_far[400]; /* scripts whose length the run cannot take */
 
 /* Tolerances that are round-off only: for double, or for float. */
@@ -816,6 +816,55 @@ static void test_effects(void)
             "gps_latency_s 0.1 keeps more than 31 GPS fixes in flight at 1000 Hz");
 }
 
+/*
+ * --hold: the position-hold controller (tools/quadsim/hold.c) takes x500 from 1 m off, 0.5 m
+ * low and yawed 0.3 rad to the target in still air (position mode ~1 rad/s, damping 0.9:
+ * within 1 cm after 15 s), level and heading north; with the rotors starting at the hover
+ * trim. In a constant 3 m/s wind (rotor drag on) it holds a steady offset downwind, the
+ * drag over the position gain, F / (M kx) with F = c_r sum Omega_i 3, and the attitude
+ * error that holds the drag's moment at the hubs adds to it (below).
+ */
+static void test_hold(void)
+{
+    csv c = run_csv(ARGS("run", "--hold", "0,0,5", "--no-ground", "--ic", "x=1,z=4.5,psi=0.3",
+                         "--duration", "15", "--every", "100"));
+    QS_CHECK_INT(c.rows, 151);
+    if (c.rows == 151) {
+        const size_t l = c.rows - 1;
+        const double ex = at(&c, l, COL_X), ey = at(&c, l, COL_Y), ez = at(&c, l, COL_Z) - 5;
+        printf("  --hold 0,0,5 from (1, 0, 4.5), yaw 0.3: after 15 s off by (%.2g, %.2g, %.2g) m, "
+               "phi %.2g theta %.2g psi %.2g rad\n", ex, ey, ez, at(&c, l, COL_PHI),
+               at(&c, l, COL_THETA), at(&c, l, COL_PSI));
+        QS_CHECK(fabs(ex) < 0.01 && fabs(ey) < 0.01 && fabs(ez) < 0.01);
+        QS_CHECK(fabs(at(&c, l, COL_PHI)) < 1e-3 && fabs(at(&c, l, COL_THETA)) < 1e-3);
+        QS_CHECK(fabs(at(&c, l, COL_PSI)) < 1e-3);
+        /* It started at the hover trim: no drop in the first tenth of a second. */
+        QS_CHECK(at(&c, 1, COL_Z) > 4.49);
+    }
+    csv_free(&c);
+    c = run_csv(ARGS("run", "--hold", "0,0,5", "--no-ground", "--ic", "z=5", "--params", p_wind3,
+                     "--duration", "30", "--every", "1000"));
+    QS_CHECK_INT(c.rows, 31);
+    if (c.rows == 31) {
+        double om_sum = 0;
+        for (size_t i = 0; i < 4; i++)
+            om_sum += at(&c, 30, COL_OMEGA1 + i);
+        /* The drag's moment at the hubs, zr F, is held by an attitude error zr F / (Iy kR),
+           which tilts the thrust M g by as much more: x = F (1 + M g zr / (Iy kR)) / (M kx). */
+        const double m = 2.0643077, f = 8.06428e-5 * om_sum * 3.0;
+        const double want = f * (1 + m * 9.80665 * 0.0581309 / (0.0238909 * 144.0)) / m;
+        printf("  --hold in a 3 m/s wind: steady x offset %.4f m (drag / (M kx) %.4f m)\n",
+               at(&c, 30, COL_X), want);
+        QS_CHECK_REL(at(&c, 30, COL_X), want, 0.02);
+    }
+    csv_free(&c);
+    ERR(ARGS("run", "--hold", "0,0"), "--hold: expected 3 comma-separated values X,Y,Z (m), got 2");
+    ERR(ARGS("run", "--hold", "0,x,1"), "--hold: 'x' is not a finite number");
+    ERR(ARGS("run", "--hold", "0,0,1e6"), "--hold: 1000000 m is outside the envelope");
+    ERR(ARGS("run", "--hold", "0,0,1", "--model", "paper"), "--hold needs --model rigid");
+    ERR(ARGS("run", "--hold", "0,0,1", "--omega", "1,1,1,1"), "exclude each other");
+}
+
 static void test_frames(void)
 {
     const double H = hover_speed();
@@ -926,6 +975,7 @@ static bool setup(void)
     snprintf(p_stiff, sizeof p_stiff, "%s/stiff.params", scratch);
     snprintf(p_nodrag, sizeof p_nodrag, "%s/nodrag.params", scratch);
     snprintf(p_gust, sizeof p_gust, "%s/gust.params", scratch);
+    snprintf(p_wind3, sizeof p_wind3, "%s/wind3.params", scratch);
     snprintf(p_imu, sizeof p_imu, "%s/imu.params", scratch);
     snprintf(p_fast_imu, sizeof p_fast_imu, "%s/fast_imu.params", scratch);
     snprintf(p_gps_late, sizeof p_gps_late, "%s/gps_late.params", scratch);
@@ -952,6 +1002,7 @@ static bool setup(void)
            write_str(p_slow, "rate_max_rad_s = 2\n") &&
            write_str(p_stiff, "ground_stiffness_n_m = 1e7\n") &&
            write_str(p_nodrag, "rotor_drag_n_s2_m = 0\n") &&
+           write_str(p_wind3, "wind_x_m_s = 3\n") &&
            write_str(p_gust, "wind_x_m_s = 3\nwind_y_m_s = -1\nturb_sigma_u_m_s = 1\n"
                              "turb_sigma_v_m_s = 1\nturb_sigma_w_m_s = 0.5\n") &&
            write_str(p_imu, "imu_rate_hz = 250\ngyro_noise_density_rad_s_rthz = 0.001\n"
@@ -995,6 +1046,7 @@ int main(int argc, char **argv)
     test_conflicts();
     test_noise();
     test_effects();
+    test_hold();
     test_frames();
     test_default_vehicle();
     teardown();

@@ -35,6 +35,9 @@ if [ "$mode" = usage ]; then
     check "unwritable output" $? 2 "$tmp/err" "cannot write there"
     sh "$plot" "$tmp/cf.csv" "$tmp/x.png" "it's" >"$tmp/out" 2>"$tmp/err"
     check "quote in the title" $? 2 "$tmp/err" "quotes"
+    sh "$plot" --effects "$tmp/paper.csv" >"$tmp/out" 2>"$tmp/err"
+    check "--effects on a paper-model run" $? 2 "$tmp/err" "needs a rigid-model run CSV"
+    sh "$plot" --effects >"$tmp/out" 2>"$tmp/err"; check "--effects alone" $? 2 "$tmp/err" "usage"
     [ -s "$tmp/out" ] && { echo "FAILED: output on stdout for an error" >&2; fail=1; }
     # a PATH with the tools the script uses but no gnuplot
     mkdir "$tmp/bin"
@@ -64,5 +67,12 @@ for run in cf paper; do
     wh=$(od -An -tx1 -j16 -N8 "$tmp/$run.png" | tr -d ' \n')
     [ "$wh" = 00000578000003e8 ] || { echo "FAILED: size bytes $wh, want 1400 x 1000" >&2; fail=1; }
 done
+# --effects: six panels, 1400 x 1400 (0x578 x 0x578).
+sh "$plot" --effects "$tmp/cf.csv" "$tmp/fx.png" >"$tmp/out" 2>"$tmp/err" || {
+    echo "FAILED: plot-run --effects: $(cat "$tmp/err")" >&2
+    exit 1
+}
+wh=$(od -An -tx1 -j16 -N8 "$tmp/fx.png" | tr -d ' \n')
+[ "$wh" = 0000057800000578 ] || { echo "FAILED: --effects size bytes $wh, want 1400 x 1400" >&2; fail=1; }
 [ $fail -eq 0 ] && echo "test_plot_run png: passed"
 exit $fail

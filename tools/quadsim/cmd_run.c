@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "hold.h"
 #include "hal/esc.h"
 #include "hal/fault.h"
 #include "hal/loop.h"
@@ -20,7 +21,7 @@ static const char help[] =
     "\n"
     "Simulate one vehicle on a fixed step and write its state as CSV (%.17g values).\n"
     "\n"
-    "  --model NAME          model: paper (default; rigid with --scenario) or rigid\n"
+    "  --model NAME          model: paper (default; rigid with --scenario, --hold) or rigid\n"
     "  --preset NAME         vehicle: paper-table1 (the paper model's default), x500\n"
     "                        (the rigid model's default), iris, crazyflie, quad-5inch\n"
     "  --params FILE         parameter file (key = value; see quadsim params) applied\n"
@@ -35,6 +36,9 @@ static const char help[] =
     "                        rigid: x y z vx vy vz phi theta psi p q r omega1..4 (Z-Y-X\n"
     "                        Euler angles, body rates)\n"
     "  --omega W1,W2,W3,W4   ideal motors held at these rotor speeds (rad/s)\n"
+    "  --hold X,Y,Z          rigid: a position-hold controller flies the rotors to hover at\n"
+    "                        (X, Y, Z) m, world (a stand-in for a flight controller: it\n"
+    "                        reads the true state; README \"Effects\")\n"
     "  --esc PROTOCOL        drive the motors through the ESC HAL: pwm oneshot125\n"
     "                        oneshot42 multishot dshot150 dshot300 dshot600 dshot1200\n"
     "  --cmd V1,V2,V3,V4     ESC inputs held over the run: pulse widths in us, or DShot\n"
@@ -55,7 +59,7 @@ static const char help[] =
     "                        the final step is always written\n"
     "  --out FILE            output file (default standard output); written only on success\n"
     "\n"
-    "Exactly one of --omega, --esc/--cmd, --script and --scenario. Default --duration: 1 s,\n"
+    "Exactly one of --omega, --hold, --esc/--cmd, --script and --scenario. Default --duration: 1 s,\n"
     "or the script's end (its last command + 1 s without an 'end' line). Exit status: 0 ok,\n"
     "1 I/O failure while writing, 2 bad input (including an unreadable --params file or an\n"
     "--out path that cannot be created), 3 the state diverged (the CSV ends at the last good\n"
@@ -65,7 +69,7 @@ static const char help[] =
 
 typedef struct run_args {
     const char *model, *preset, *params, *frame, *dt, *duration, *ic, *omega, *esc, *cmd,
-        *every, *out, *script, *scenario, *seed, *faults;
+        *every, *out, *script, *scenario, *seed, *faults, *hold;
     bool strict, arming, no_ground;
 } run_args;
 
@@ -82,7 +86,7 @@ static int parse_args(int argc, char **argv, run_args *a, bool *help_out)
         { "--strict", NULL, &a->strict }, { "--esc-arming", NULL, &a->arming },
         { "--script", &a->script, NULL }, { "--scenario", &a->scenario, NULL },
         { "--seed", &a->seed, NULL },     { "--no-ground", NULL, &a->no_ground },
-        { "--faults", &a->faults, NULL },
+        { "--faults", &a->faults, NULL }, { "--hold", &a->hold, NULL },
     };
     return cli_parse_options(CMD, argc, argv, opts, sizeof opts / sizeof opts[0], help, help_out);
 }
@@ -211,7 +215,7 @@ int cmd_run(int argc, char **argv)
         return list_scenarios();
     }
 
-    qs_model_id model = a.scenario != NULL ? QS_MODEL_RIGID : QS_MODEL_PAPER;
+    qs_model_id model = a.scenario != NULL || a.hold != NULL ? QS_MODEL_RIGID : QS_MODEL_PAPER;
     if (a.model != NULL && (rc = cli_model(CMD, a.model, &model)) != 0)
         return rc;
     const bool rigid = model == QS_MODEL_RIGID;
@@ -234,11 +238,27 @@ int cmd_run(int argc, char **argv)
         return rc;
 
     const int drives = (a.omega != NULL) + (a.esc != NULL || a.cmd != NULL) + (a.script != NULL) +
-                       (a.scenario != NULL);
+                       (a.scenario != NULL) + (a.hold != NULL);
     if (drives != 1)
-        return cli_fail(CMD, drives == 0 ? "give --omega, --esc with --cmd, --script or --scenario"
-                                         : "--omega, --esc/--cmd, --script and --scenario exclude "
-                                           "each other");
+        return cli_fail(CMD, drives == 0 ? "give --omega, --hold, --esc with --cmd, --script or "
+                                           "--scenario"
+                                         : "--omega, --hold, --esc/--cmd, --script and --scenario "
+                                           "exclude each other");
+    double hold_xyz[3] = { 0, 0, 0 };
+    if (a.hold != NULL) {
+        if (!rigid)
+            return cli_fail(CMD, "--hold needs --model rigid (the controller flies a rigid body)");
+        char bad[128];
+        const int n = cli_parse_list(a.hold, hold_xyz, 3, bad, sizeof bad);
+        if (n < 0)
+            return cli_fail(CMD, "--hold: '%s' is not a finite number", bad);
+        if (n != 3)
+            return cli_fail(CMD, "--hold: expected 3 comma-separated values X,Y,Z (m), got %d", n);
+        for (int i = 0; i < 3; i++)
+            if (!(fabs(hold_xyz[i]) <= QS_IC_POSITION_MAX_M))
+                return cli_fail(CMD, "--hold: %.17g m is outside the envelope |position| <= %g m",
+                                hold_xyz[i], QS_IC_POSITION_MAX_M);
+    }
     if ((a.esc != NULL) != (a.cmd != NULL))
         return cli_fail(CMD, a.esc != NULL ? "--esc needs --cmd" : "--cmd needs --esc");
 
@@ -351,6 +371,15 @@ int cmd_run(int argc, char **argv)
                 in->dshot = (uint16_t)vals[i];
             }
         }
+    } else if (a.hold != NULL) {
+        /* The rotors start at the hover trim (unless --ic sets them): the controller holds
+           a hover, it does not take off. */
+        qs_trim trim;
+        if (qs_trim_hover(&v, &p, &trim) != QS_OK)
+            return cli_fail(CMD, "--hold: the vehicle has no hover trim within omega_max_rad_s");
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            if (!set[QS_IC_ROTOR1 + i])
+                ic[QS_IC_ROTOR1 + i] = trim.omega_rad_s[i];
     } else {
         script.protocol = scr->esc ? scr->protocol : HAL_ESC_PWM;
         proto = script.protocol;
@@ -360,6 +389,9 @@ int cmd_run(int argc, char **argv)
     if ((rc = cli_check_ic(CMD, model, &p, ic)) != 0)
         return rc;
     qs_vehicle_set_ic(&v, ic);
+    static hold_ctl ctl;
+    if (a.hold != NULL && hold_init(&ctl, &v, &p, hold_xyz) != QS_OK)
+        return cli_fail(CMD, "--hold: the rotor table's mix has no inverse");
     /* Without a z of its own, a rigid vehicle starts resting on the ground. */
     if (model == QS_MODEL_RIGID && !set[QS_IC_RIGID_Z])
         (void)qs_vehicle_rest_on_ground(&v);
@@ -434,6 +466,8 @@ int cmd_run(int argc, char **argv)
                 const hal_script_cmd *c = hal_script_at(scr, &cursor, v.steps);
                 for (int i = 0; i < QS_ROTOR_COUNT; i++)
                     omega_cmd[i] = c != NULL ? c->v[i] : QS_K(0.0);
+            } else if (a.hold != NULL) {
+                hold_commands(&ctl, &v, omega_cmd);
             }
             qs_scalar cmd[QS_ROTOR_COUNT];
             memcpy(cmd, omega_cmd, sizeof cmd);
