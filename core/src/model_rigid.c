@@ -281,10 +281,20 @@ static void aero_body(const qs_rigid_model *m, const qs_scalar *x, const qs_scal
     }
 }
 
+/*
+ * What a stage's extras read besides its state: the contact's anchors (may be NULL) and the
+ * rotor speeds (the steady step's stages copy the 13 body states, not the rotors). One
+ * pointer for both, so the four inlined stages spend one register on it.
+ */
+typedef struct stage_in {
+    const qs_rigid_contact *c;
+    const qs_scalar *omega;
+} stage_in;
+
 /* Aerodynamics, ground contact and rotational damping, added to the acceleration a (world)
    and the torque tau (body). Out of line: most steps need none of it. */
-static void rigid_extras(const qs_rigid_model *m, const qs_rigid_contact *c, const qs_scalar *x,
-                         const qs_scalar *omega, bool contact, qs_scalar a[3], qs_scalar tau[3])
+static void rigid_extras(const qs_rigid_model *m, const stage_in *in, const qs_scalar *x,
+                         bool contact, qs_scalar a[3], qs_scalar tau[3])
 {
     const bool aero = m->has_air || m->has_ge;
     if (aero || contact) {
@@ -292,13 +302,13 @@ static void rigid_extras(const qs_rigid_model *m, const qs_rigid_contact *c, con
         qs_quat_to_matrix(&x[QS_RIGID_QW], rm);
         if (aero) {
             qs_scalar ab[3] = { 0, 0, 0 };
-            aero_body(m, x, omega, rm, ab, tau);
+            aero_body(m, x, in->omega, rm, ab, tau);
             for (int i = 0; i < 3; i++)
                 a[i] += rm[i][0] * ab[0] + rm[i][1] * ab[1] + rm[i][2] * ab[2];
         }
         if (contact) {
             qs_scalar f_w[3] = { 0, 0, 0 };
-            ground_wrench(m, c, x, rm, f_w, tau);
+            ground_wrench(m, in->c, x, rm, f_w, tau);
             for (int i = 0; i < 3; i++)
                 a[i] += f_w[i] * m->inv_mass_1_kg;
         }
@@ -327,13 +337,12 @@ static __attribute__((noinline)) void euler_full(const qs_rigid_model *m, const 
 }
 
 /*
- * The 13 body derivatives. omega: the rotor speeds (aerodynamics), u = U1..U4 (N, N m),
- * h = sum s_i J_i Omega_i (the rotors' angular momentum along body z, N m s), dh = its
- * time derivative (N m); c: the contact's anchors (may be NULL).
+ * The 13 body derivatives. in: the contact's anchors and the rotor speeds, u = U1..U4
+ * (N, N m), h = sum s_i J_i Omega_i (the rotors' angular momentum along body z, N m s),
+ * dh = its time derivative (N m).
  */
-static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m,
-                                        const qs_rigid_contact *c, const qs_scalar *restrict x,
-                                        const qs_scalar *omega, const qs_scalar u[4],
+static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m, const stage_in *in,
+                                        const qs_scalar *restrict x, const qs_scalar u[4],
                                         qs_scalar h, qs_scalar dh, qs_scalar *restrict dxdt)
 {
     const qs_scalar qw = x[QS_RIGID_QW], qx = x[QS_RIGID_QX], qy = x[QS_RIGID_QY],
@@ -363,7 +372,7 @@ static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m,
         contact = z_low < 0;
     }
     if (contact || m->has_extras)
-        rigid_extras(m, c, x, omega, contact, a, tau);
+        rigid_extras(m, in, x, contact, a, tau);
 
     dxdt[QS_RIGID_X] = x[QS_RIGID_VX];
     dxdt[QS_RIGID_Y] = x[QS_RIGID_VY];
@@ -424,14 +433,16 @@ void qs_rigid_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
     qs_scalar u[4], w;
     qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
     const qs_scalar dh = rigid_rotors(m, x, in, dxdt);
-    rigid_body(m, NULL, x, &x[QS_RIGID_OMEGA1], u, momentum(m, &x[QS_RIGID_OMEGA1], w), dh, dxdt);
+    const stage_in in_stage = { NULL, &x[QS_RIGID_OMEGA1] };
+    rigid_body(m, &in_stage, x, u, momentum(m, &x[QS_RIGID_OMEGA1], w), dh, dxdt);
 }
 
 void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
                          const qs_scalar u[4], qs_scalar w_rad_s,
                          qs_scalar dxdt[QS_RIGID_OMEGA1])
 {
-    rigid_body(m, NULL, x, &x[QS_RIGID_OMEGA1], u, m->jr_kg_m2 * w_rad_s, 0, dxdt);
+    const stage_in in = { NULL, &x[QS_RIGID_OMEGA1] };
+    rigid_body(m, &in, x, u, m->jr_kg_m2 * w_rad_s, 0, dxdt);
 }
 
 /*
@@ -446,16 +457,17 @@ static __attribute__((noinline)) qs_scalar rigid_step_steady(const qs_rigid_mode
     const size_t n = QS_RIGID_OMEGA1;
     qs_scalar acc[QS_RIGID_OMEGA1], k[QS_RIGID_OMEGA1], xt[QS_RIGID_OMEGA1];
     qs_scalar u[4], w;
-    const qs_scalar *omega = &x[QS_RIGID_OMEGA1]; /* held over the step */
-    qs_mixer_apply(&m->mixer, omega, u, &w);
-    const qs_scalar h = momentum(m, omega, w);
-    rigid_body(m, c, x, omega, u, h, 0, k);
+    qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
+    const qs_scalar h = momentum(m, &x[QS_RIGID_OMEGA1], w);
+    /* The rotor speeds are held over the step: every stage's aerodynamics reads x's. */
+    const stage_in in = { c, &x[QS_RIGID_OMEGA1] };
+    rigid_body(m, &in, x, u, h, 0, k);
     qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, true);
-    rigid_body(m, c, xt, omega, u, h, 0, k);
+    rigid_body(m, &in, xt, u, h, 0, k);
     qs_rk4_next(acc, xt, x, k, ws->half_h_s, n, true);
-    rigid_body(m, c, xt, omega, u, h, 0, k);
+    rigid_body(m, &in, xt, u, h, 0, k);
     qs_rk4_next(acc, xt, x, k, ws->h_s, n, true);
-    rigid_body(m, c, xt, omega, u, h, 0, k);
+    rigid_body(m, &in, xt, u, h, 0, k);
     return qs_rk4_last(x, acc, k, ws->sixth_h_s, n, true);
 }
 
@@ -477,8 +489,8 @@ static __attribute__((noinline)) qs_scalar rigid_step_lag(const qs_rigid_model *
         qs_scalar u[4], w;
         qs_mixer_apply(&m->mixer, &xs[QS_RIGID_OMEGA1], u, &w);
         const qs_scalar dh = rigid_rotors(m, xs, in, k);
-        rigid_body(m, c, xs, &xs[QS_RIGID_OMEGA1], u, momentum(m, &xs[QS_RIGID_OMEGA1], w), dh,
-                   k);
+        const stage_in si = { c, &xs[QS_RIGID_OMEGA1] };
+        rigid_body(m, &si, xs, u, momentum(m, &xs[QS_RIGID_OMEGA1], w), dh, k);
         if (s == 0)
             qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, false);
         else if (s < 3)

@@ -298,12 +298,22 @@ static __attribute__((noinline)) void mend_commands(qs_vehicle *v, const qs_scal
     }
 }
 
+/* A motor's speed follows its supply: the commands times V / V_full of the last step (in
+   place when cmd is out). Out of line: off by default. */
+static __attribute__((noinline)) void sag_commands(const qs_vehicle *v, const qs_scalar *cmd,
+                                                   qs_scalar *out)
+{
+    const qs_scalar s = v->battery.voltage_v * v->battery.inv_v_full_1_v;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        out[i] = cmd[i] * s;
+}
+
 qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT])
 {
     if (v->guard.tripped)
         return QS_ERR_DIVERGED;
     const qs_scalar *cmd = omega_cmd_rad_s;
-    qs_scalar mended[QS_ROTOR_COUNT];
+    qs_scalar mended[QS_ROTOR_COUNT]; /* the mended or the sagged commands */
     const qs_scalar_bits max = v->omega_max_bits;
     /* One test of the four, without branches between them. */
     const unsigned bad = (unsigned)(qs_scalar_to_bits(cmd[0]) > max) |
@@ -314,13 +324,9 @@ qs_err qs_vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_C
         mend_commands(v, cmd, mended);
         cmd = mended;
     }
-    qs_scalar sagged[QS_ROTOR_COUNT];
     if (v->sag) {
-        /* A motor's speed follows its supply: V / V_full of the last step. */
-        const qs_scalar s = v->battery.voltage_v * v->battery.inv_v_full_1_v;
-        for (int i = 0; i < QS_ROTOR_COUNT; i++)
-            sagged[i] = cmd[i] * s;
-        cmd = sagged;
+        sag_commands(v, cmd, mended);
+        cmd = mended;
     }
     const qs_scalar sum = v->cls->step(v, cmd);
     /* The guard: NaN and infinities propagate through the sum of magnitudes (the rotor

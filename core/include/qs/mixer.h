@@ -102,9 +102,10 @@ qs_err qs_mixer_init_gains(qs_mixer *m, const qs_frame *f, const qs_scalar gain[
 static inline void qs_mixer_apply(const qs_mixer *m, const qs_scalar omega_rad_s[QS_ROTOR_COUNT],
                                   qs_scalar u[4], qs_scalar *w_rad_s)
 {
-    qs_scalar sq[QS_ROTOR_COUNT];
-    for (int i = 0; i < QS_ROTOR_COUNT; i++)
-        sq[i] = omega_rad_s[i] * omega_rad_s[i];
+    /* Written out: a size-optimising compiler keeps a loop here, through memory. */
+    const qs_scalar sq[QS_ROTOR_COUNT] = {
+        omega_rad_s[0] * omega_rad_s[0], omega_rad_s[1] * omega_rad_s[1],
+        omega_rad_s[2] * omega_rad_s[2], omega_rad_s[3] * omega_rad_s[3] };
     for (int k = 0; k < 4; k++) {
         const qs_scalar *c = m->coef[k];
         u[k] = m->scale[k] * (c[0] * sq[0] + c[1] * sq[1] + c[2] * sq[2] + c[3] * sq[3]);
