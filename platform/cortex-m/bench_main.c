@@ -11,7 +11,10 @@
  * with N rounded to the nearest instruction. Cases: paper / rigid, ideal motors at
  * unequal constant speeds (as quadsim run --omega; rigid with the ground on, airborne),
  * tilted and rotating; paper-lag / rigid-lag, motor lag busy (commands change every 50
- * steps, as quadsim bench).
+ * steps, as quadsim bench); rigid-effects: x500 with every physical effect on (rotor,
+ * linear and quadratic drag, wind with Dryden turbulence, ground effect, a real battery),
+ * motor lag busy; rigid-effects-imu: the same and the sensors' IMU realism, magnetometer and
+ * GPS updated every step (qs_sensors_update, double precision: soft-float on this FPU).
  */
 #include <stdint.h>
 
@@ -30,6 +33,8 @@
 #define STEPS 2000u
 
 static qs_vehicle v;
+static qs_sensors sensors;
+static bool with_sensors;
 static char buf[160];
 
 void cm_fault(void)
@@ -78,6 +83,48 @@ static void start(qs_model_id id)
     qs_vehicle_set_ic(&v, ic);
 }
 
+/* x500 with every effect on (README "Effects"), 10 m up, tilted and rotating, moving. */
+static void start_effects(bool imu)
+{
+    qs_params p;
+    qs_frame frame;
+    (void)qs_params_preset("x500", &p);
+    p.drag_lin_x_n_s_m = p.drag_lin_y_n_s_m = p.drag_lin_z_n_s_m = QS_K(0.1);
+    p.drag_quad_x_n_s2_m2 = p.drag_quad_y_n_s2_m2 = p.drag_quad_z_n_s2_m2 = QS_K(0.02);
+    p.wind_x_m_s = QS_K(3.0);
+    p.turb_sigma_u_m_s = p.turb_sigma_v_m_s = QS_K(1.0);
+    p.turb_sigma_w_m_s = QS_K(0.5);
+    p.ground_effect_radius_m = QS_K(0.127);
+    p.battery_capacity_ah = QS_K(5.0);
+    p.battery_resistance_ohm = QS_K(0.02);
+    p.gyro_noise_density_rad_s_rthz = QS_K(8.7e-4);
+    p.accel_noise_density_m_s2_rthz = QS_K(6.4e-3);
+    p.gyro_bias_walk_rad_s2_rthz = QS_K(4e-5);
+    p.accel_bias_walk_m_s3_rthz = QS_K(6e-3);
+    p.gyro_range_rad_s = QS_K(34.9);
+    p.accel_range_m_s2 = QS_K(156.9);
+    p.vib_accel_m_s2_per_rad2_s2 = QS_K(1e-6);
+    p.vib_gyro_rad_s_per_rad2_s2 = QS_K(3e-8);
+    p.mag_noise_t = QS_K(1e-7);
+    p.gps_rate_hz = QS_K(10.0);
+    p.gps_latency_s = QS_K(0.1);
+    p.gps_pos_noise_m = QS_K(0.5);
+    p.gps_vel_noise_m_s = QS_K(0.05);
+    (void)qs_frame_from_params(&p, &frame);
+    (void)qs_vehicle_init(&v, QS_MODEL_RIGID, &p, &frame, QS_K(0.001));
+    qs_scalar ic[QS_IC_COUNT] = { 0 };
+    ic[2] = QS_K(10);  /* z */
+    ic[3] = QS_K(2);   /* vx */
+    ic[6] = QS_K(0.2); /* phi */
+    ic[7] = QS_K(0.1); /* theta */
+    ic[9] = QS_K(0.3); /* p */
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        ic[QS_IC_ROTOR1 + i] = omega_a[i];
+    qs_vehicle_set_ic(&v, ic);
+    with_sensors = imu;
+    (void)qs_sensors_setup(&sensors, &p, 1, QS_K(0.001));
+}
+
 /* SysTick ticks for STEPS steps; busy: switch commands every 50 steps (lag never settles). */
 static uint32_t measure(bool busy)
 {
@@ -85,6 +132,11 @@ static uint32_t measure(bool busy)
     for (uint32_t k = 0; k < STEPS; k++) {
         const qs_scalar *cmd = busy && (k / 50u) % 2u ? omega_b : omega_a;
         qs_vehicle_step(&v, cmd);
+        if (with_sensors) {
+            qs_sensor_truth t;
+            (void)qs_vehicle_truth(&v, &t);
+            qs_sensors_update(&sensors, &t);
+        }
     }
     return (uint32_t)(cm_systick_cycles() - t0);
 }
@@ -135,10 +187,17 @@ int main(void)
         { "rigid-lag", QS_MODEL_RIGID, true },
     };
     for (unsigned i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        with_sensors = false;
         start(runs[i].id);
         (void)measure(runs[i].busy); /* warm-up: same path as the measured run */
         start(runs[i].id);
         report(runs[i].name, measure(runs[i].busy));
+    }
+    for (int imu = 0; imu < 2; imu++) {
+        start_effects(imu != 0);
+        (void)measure(true);
+        start_effects(imu != 0);
+        report(imu ? "rigid-effects-imu" : "rigid-effects", measure(true));
     }
     cm_semihost_exit(1);
 }

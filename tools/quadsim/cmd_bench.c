@@ -23,7 +23,8 @@ static const char help[] =
     "ideal motors without and with the ground check (airborne), and with the lag busy.\n"
     "Last, what the divergence guard and the command check cost: the rigid step through\n"
     "qs_vehicle_step against the model's own step alone, and the guard's sum of the state\n"
-    "taken again after the step.\n";
+    "taken again after the step. Then x500 with every physical effect off and on, and on\n"
+    "with the sensors' realism (README \"Effects\").\n";
 
 #define CMD "bench"
 
@@ -193,6 +194,84 @@ static void bench_guard(uint64_t steps, uint64_t repeats)
            g - b, 100.0 * (g - b) / w);
 }
 
+/* Every physical effect on (README "Effects"), as key = value over x500. */
+static const struct {
+    const char *key;
+    double value;
+} all_effects[] = {
+    { "drag_lin_x_n_s_m", 0.1 },  { "drag_lin_y_n_s_m", 0.1 },    { "drag_lin_z_n_s_m", 0.1 },
+    { "drag_quad_x_n_s2_m2", 0.02 }, { "drag_quad_y_n_s2_m2", 0.02 }, { "drag_quad_z_n_s2_m2", 0.02 },
+    { "wind_x_m_s", 3 },          { "turb_sigma_u_m_s", 1 },      { "turb_sigma_v_m_s", 1 },
+    { "turb_sigma_w_m_s", 0.5 },  { "ground_effect_radius_m", 0.127 },
+    { "battery_capacity_ah", 5 }, { "battery_resistance_ohm", 0.02 },
+    { "gyro_noise_density_rad_s_rthz", 8.7e-4 }, { "accel_noise_density_m_s2_rthz", 6.4e-3 },
+    { "gyro_bias_walk_rad_s2_rthz", 4e-5 }, { "accel_bias_walk_m_s3_rthz", 6e-3 },
+    { "gyro_range_rad_s", 34.9 }, { "accel_range_m_s2", 156.9 },
+    { "vib_accel_m_s2_per_rad2_s2", 1e-6 }, { "vib_gyro_rad_s_per_rad2_s2", 3e-8 },
+    { "mag_noise_t", 1e-7 },      { "gps_rate_hz", 10 },          { "gps_latency_s", 0.1 },
+    { "gps_pos_noise_m", 0.5 },   { "gps_vel_noise_m_s", 0.05 },
+};
+
+/*
+ * The effects' cost (rigid model, x500, motor lag busy, ground on and airborne, moving in
+ * the air): every effect off (x500's rotor drag too), every effect on, and every effect on
+ * with the sensors' realism updated each step (as run does); medians of interleaved
+ * repeats, so the three see the same machine.
+ */
+static void bench_effects(uint64_t steps, uint64_t repeats)
+{
+    qs_params off, on;
+    qs_params_preset("x500", &off);
+    off.rotor_drag_n_s2_m = 0;
+    qs_params_preset("x500", &on);
+    for (size_t k = 0; k < sizeof all_effects / sizeof all_effects[0]; k++)
+        *qs_params_field(&on, (size_t)qs_params_key_index(all_effects[k].key)) =
+            (qs_scalar)all_effects[k].value;
+    qs_frame f;
+    qs_frame_from_params(&on, &f);
+    static qs_vehicle v;
+    static qs_sensors sens;
+    double t[3][MAX_REPEATS];
+    for (uint64_t r = 0; r < repeats; r++) {
+        for (int pass = 0; pass < 3; pass++) {
+            const qs_params *p = pass == 0 ? &off : &on;
+            if (qs_vehicle_init(&v, QS_MODEL_RIGID, p, &f, QS_K(0.001)) != QS_OK ||
+                qs_sensors_setup(&sens, p, 1, QS_K(0.001)) != QS_OK) {
+                printf("# effects: the set-up failed\n");
+                return;
+            }
+            bench_rigid_state(&v, true);
+            v.x[QS_RIGID_VX] = QS_K(2.0);
+            qs_scalar x0[QS_STATE_MAX];
+            memcpy(x0, v.x, sizeof x0);
+            const double t0 = now_s();
+            for (uint64_t s = 0; s < steps; s++) {
+                if (s % 2000 == 0)
+                    memcpy(v.x, x0, sizeof x0);
+                qs_vehicle_step(&v, (s / 50) % 2 == 1 ? (const qs_scalar[4]){ 785, 775, 782, 778 }
+                                                        : (const qs_scalar[4]){ 815, 805, 812, 808 });
+                if (pass == 2) {
+                    qs_sensor_truth tr;
+                    qs_vehicle_truth(&v, &tr);
+                    qs_sensors_update(&sens, &tr);
+                }
+            }
+            t[pass][r] = (now_s() - t0) / (double)steps * 1e9;
+        }
+    }
+    static const char *const names[3] = { "rigid x500, lag, every effect off",
+                                          "  every effect on (drag, gusts, pack...)",
+                                          "  and the sensors' realism each step" };
+    double m[3];
+    for (int pass = 0; pass < 3; pass++) {
+        m[pass] = median(t[pass], (int)repeats);
+        printf("%-44s %-7s %12" PRIu64 " %10.2f %12.0f\n", names[pass], QS_SCALAR_NAME, steps,
+               m[pass], 1e9 / m[pass]);
+    }
+    printf("  effects on / off: %.2f; with the sensors: %.2f (medians of %" PRIu64 " interleaved "
+           "repeats)\n", m[1] / m[0], m[2] / m[0], repeats);
+}
+
 int cmd_bench(int argc, char **argv)
 {
     uint64_t steps = 1000000, repeats = 7;
@@ -253,6 +332,7 @@ int cmd_bench(int argc, char **argv)
         printf("  ratio %.3f (median of %" PRIu64 " repeats)\n", m / b, repeats);
     }
     bench_rigid(steps, repeats);
+    bench_effects(steps, repeats);
     bench_guard(steps, repeats);
     fflush(stdout);
     return ferror(stdout) ? cli_fail_runtime(CMD, "write error on standard output") : CLI_EXIT_OK;
