@@ -11,10 +11,11 @@
  * with N rounded to the nearest instruction. Cases: paper / rigid, ideal motors at
  * unequal constant speeds (as quadsim run --omega; rigid with the ground on, airborne),
  * tilted and rotating; paper-lag / rigid-lag, motor lag busy (commands change every 50
- * steps, as quadsim bench); rigid-effects: x500 with every physical effect on (rotor,
- * linear and quadratic drag, wind with Dryden turbulence, ground effect, a real battery),
- * motor lag busy; rigid-effects-imu: the same and the sensors' IMU realism, magnetometer and
- * GPS updated every step (qs_sensors_update, double precision: soft-float on this FPU).
+ * steps, as quadsim bench); rigid-aero: x500 with its aerodynamics on (rotor, linear and
+ * quadratic drag on a mean wind, ground effect), motor lag busy; rigid-effects: and the
+ * Dryden turbulence and a real battery; rigid-effects-imu: and the sensors' IMU realism,
+ * magnetometer and GPS updated every step (qs_sensors_update, double precision: soft-float
+ * on this FPU).
  */
 #include <stdint.h>
 
@@ -83,20 +84,25 @@ static void start(qs_model_id id)
     qs_vehicle_set_ic(&v, ic);
 }
 
-/* x500 with every effect on (README "Effects"), 10 m up, tilted and rotating, moving. */
-static void start_effects(bool imu)
+/* x500 with every effect on (README "Effects"), 10 m up, tilted and rotating, moving;
+   level 0: the aerodynamics only (drag on a mean wind, ground effect), 1: and the
+   turbulence and a real battery, 2: and the sensors' realism. */
+static void start_effects(int level)
 {
+    const bool imu = level == 2;
     qs_params p;
     qs_frame frame;
     (void)qs_params_preset("x500", &p);
     p.drag_lin_x_n_s_m = p.drag_lin_y_n_s_m = p.drag_lin_z_n_s_m = QS_K(0.1);
     p.drag_quad_x_n_s2_m2 = p.drag_quad_y_n_s2_m2 = p.drag_quad_z_n_s2_m2 = QS_K(0.02);
     p.wind_x_m_s = QS_K(3.0);
-    p.turb_sigma_u_m_s = p.turb_sigma_v_m_s = QS_K(1.0);
-    p.turb_sigma_w_m_s = QS_K(0.5);
     p.ground_effect_radius_m = QS_K(0.127);
-    p.battery_capacity_ah = QS_K(5.0);
-    p.battery_resistance_ohm = QS_K(0.02);
+    if (level >= 1) {
+        p.turb_sigma_u_m_s = p.turb_sigma_v_m_s = QS_K(1.0);
+        p.turb_sigma_w_m_s = QS_K(0.5);
+        p.battery_capacity_ah = QS_K(5.0);
+        p.battery_resistance_ohm = QS_K(0.02);
+    }
     p.gyro_noise_density_rad_s_rthz = QS_K(8.7e-4);
     p.accel_noise_density_m_s2_rthz = QS_K(6.4e-3);
     p.gyro_bias_walk_rad_s2_rthz = QS_K(4e-5);
@@ -193,11 +199,12 @@ int main(void)
         start(runs[i].id);
         report(runs[i].name, measure(runs[i].busy));
     }
-    for (int imu = 0; imu < 2; imu++) {
-        start_effects(imu != 0);
+    static const char *const effects[3] = { "rigid-aero", "rigid-effects", "rigid-effects-imu" };
+    for (int level = 0; level < 3; level++) {
+        start_effects(level);
         (void)measure(true);
-        start_effects(imu != 0);
-        report(imu ? "rigid-effects-imu" : "rigid-effects", measure(true));
+        start_effects(level);
+        report(effects[level], measure(true));
     }
     cm_semihost_exit(1);
 }

@@ -30,8 +30,11 @@
  * - qs_vehicle_init_opts on a validated set agrees with qs_step_check;
  * - a vehicle put at rest upright on the ground passes qs_vehicle_check_ground_start;
  * - every qs_vehicle_step returns QS_OK or QS_ERR_DIVERGED; after QS_OK every state
- *   x[i] (i < qs_model_state_size) is finite and, rigid, the sensor sample (qs_sensors_init
- *   of the set, faults applied) is finite; steps counts the QS_OK steps exactly;
+ *   x[i] (i < qs_model_state_size) is finite and, rigid, the sensor sample (qs_sensors_setup
+ *   of the set with its IMU realism, magnetometer and GPS, updated every step; faults
+ *   applied) is finite, and so are the wind and the supply's voltage (the current may be
+ *   infinite at an ideal supply's infinite power, never NaN); steps counts the QS_OK steps
+ *   exactly;
  * - QS_ERR_DIVERGED sets guard.tripped (guard.step = 1 + the last good step) and every
  *   later step returns it without changing steps, the state or the counters;
  * - cmd_invalid counts the NaN and negative (not -0) commands given, cmd_clamped those
@@ -145,6 +148,10 @@ static void check_sample(const qs_sensor_sample *s)
         FUZZ_CHECK(qs_isfinite(s->gyro_rad_s[i]) && qs_isfinite(s->accel_m_s2[i]),
                    "sensor sample not finite after a QS_OK step");
     FUZZ_CHECK(qs_isfinite(s->baro_pa), "barometer not finite after a QS_OK step");
+    for (int i = 0; i < 3; i++)
+        FUZZ_CHECK(qs_isfinite(s->mag_t[i]) && qs_isfinite(s->gps_pos_m[i]) &&
+                       qs_isfinite(s->gps_vel_m_s[i]),
+                   "magnetometer or GPS not finite after a QS_OK step");
 }
 
 /* The run's bookkeeping: what the harness expects of the vehicle. */
@@ -193,6 +200,16 @@ static void one_step(run *r, const qs_scalar cmd_in[QS_ROTOR_COUNT])
             FUZZ_CHECK(qs_isfinite(v->x[i]), "a state is not finite after a QS_OK step");
         (void)qs_vehicle_watch_rate(v);
         FUZZ_CHECK(hal_faults_update(&r->faults, v) == QS_OK, "hal_faults_update");
+        qs_sensor_truth t;
+        if (qs_vehicle_truth(v, &t) == QS_OK)
+            qs_sensors_update(&r->sens, &t);
+        /* The effects' outputs: the wind the model flew in and the supply, finite. */
+        for (int i = 0; i < 3; i++)
+            FUZZ_CHECK(qs_isfinite(v->wind.wind_w_m_s[i]), "the wind is not finite");
+        qs_scalar volts, amps;
+        qs_vehicle_supply(v, &volts, &amps);
+        FUZZ_CHECK(qs_isfinite(volts) && volts >= 0 && !(amps != amps),
+                   "the supply's voltage is not finite or its current NaN");
         qs_sensor_sample s;
         const qs_err se = qs_vehicle_sense(v, &r->sens, &s);
         FUZZ_CHECK(se == (r->rigid ? QS_OK : QS_ERR_ARG), "qs_vehicle_sense: rigid only");
@@ -335,7 +352,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (ge != QS_OK)
             return 0;
     }
-    qs_sensors_init(&r.sens, &p, (uint64_t)(b1 >> 3));
+    /* The sensors with their realism, as run sets them up (a rate above the step's: plain). */
+    if (qs_sensors_setup(&r.sens, &p, (uint64_t)(b1 >> 3), dt) != QS_OK)
+        qs_sensors_init(&r.sens, &p, (uint64_t)(b1 >> 3));
+    if (r.rigid) {
+        qs_sensor_truth t0;
+        FUZZ_CHECK(qs_vehicle_truth(&r.v, &t0) == QS_OK, "qs_vehicle_truth");
+        qs_sensors_update(&r.sens, &t0);
+    }
     build_faults(&in, &r.plan, p.omega_max_rad_s, (double)dt);
     hal_faults_init(&r.faults, &r.plan, &r.frame, r.rigid ? &r.sens : NULL);
     FUZZ_CHECK(hal_faults_update(&r.faults, &r.v) == QS_OK, "hal_faults_update");
