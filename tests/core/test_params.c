@@ -257,8 +257,52 @@ static void test_keys_and_derived(void)
     QS_CHECK_NEAR(qs_params_thrust_to_weight(&p), 19.86465 / 9.94100, 1e-4);
 }
 
+/* The effects' cross-field rules: counts are whole numbers, the GPS's fixes in flight fit. */
+static void test_effect_rules(void)
+{
+    qs_params p;
+    QS_CHECK_INT(qs_params_preset("x500", &p), QS_OK);
+    QS_CHECK_INT(qs_params_validate(&p, true, NULL), QS_OK);
+    qs_params_report rep;
+    qs_params q = p;
+    q.battery_cells = QS_K(2.5);
+    QS_CHECK_INT(qs_params_validate(&q, true, &rep), QS_ERR_NOT_WHOLE);
+    QS_CHECK(rep.count >= 1 && strcmp(rep.items[0].key, "battery_cells") == 0);
+    q = p;
+    q.imu_decimation = QS_K(1.5);
+    QS_CHECK_INT(qs_params_validate(&q, true, &rep), QS_ERR_NOT_WHOLE);
+    QS_CHECK(rep.count >= 1 && strcmp(rep.items[0].key, "imu_decimation") == 0);
+    /* 1 s of latency at 10 Hz: 10 fixes in flight; at 31 Hz, 31: more than the 30 it holds. */
+    q = p;
+    q.gps_rate_hz = QS_K(10.0);
+    q.gps_latency_s = QS_K(1.0);
+    QS_CHECK_INT(qs_params_validate(&q, true, NULL), QS_OK);
+    q.gps_rate_hz = QS_K(31.0);
+    QS_CHECK_INT(qs_params_validate(&q, true, &rep), QS_ERR_RANGE);
+    QS_CHECK(rep.count >= 1 && strcmp(rep.items[0].key, "gps_latency_s") == 0);
+    QS_CHECK_NEAR(rep.items[0].max, 30.0 / 31.0, 1e-12);
+    /* Outside an effect key's envelope: the range is named. */
+    q = p;
+    q.wind_x_m_s = QS_K(60.0);
+    QS_CHECK_INT(qs_params_validate(&q, true, &rep), QS_ERR_RANGE);
+    QS_CHECK(rep.count >= 1 && strcmp(rep.items[0].key, "wind_x_m_s") == 0 &&
+             rep.items[0].max == 50.0);
+    q = p;
+    q.motor_efficiency = 0;
+    QS_CHECK_INT(qs_params_validate(&q, true, NULL), QS_ERR_NONPOSITIVE);
+    /* Every error code has its own text. */
+    for (int code = -1; code >= -20; code--) {
+        const char *s = qs_strerror(code);
+        QS_CHECK((s != NULL && strcmp(s, "unknown error") != 0) || code == -12);
+        for (int other = code - 1; other >= -20; other--)
+            QS_CHECK(code == -12 || other == -12 || strcmp(s, qs_strerror(other)) != 0);
+    }
+    QS_CHECK(strcmp(qs_strerror(-21), "unknown error") == 0);
+}
+
 int main(void)
 {
+    test_effect_rules();
     test_preset_values();
     test_validation();
     test_envelope();

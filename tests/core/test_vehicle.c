@@ -384,6 +384,38 @@ static void test_battery_sag(void)
     QS_CHECK_REL(v.x[QS_RIGID_OMEGA1], wmax * scale, 1e-6);
 }
 
+/* Without the effects class (a firmware image's qs_vehicle_init_class with opts.effects
+   NULL): still air and no supply, and a set that asks for wind, turbulence or a pack is
+   refused. */
+static void test_no_effects(void)
+{
+    qs_params p;
+    QS_CHECK_INT(qs_params_preset("x500", &p), QS_OK);
+    qs_frame f;
+    QS_CHECK_INT(qs_frame_from_params(&p, &f), QS_OK);
+    static qs_vehicle v;
+    const qs_vehicle_opts none = { .no_ground = true };
+    QS_CHECK_INT(qs_vehicle_init_class(&v, &qs_model_rigid, &p, &f, QS_K(0.001), &none), QS_OK);
+    QS_CHECK(v.fx == NULL && !v.fx_step && !v.sag);
+    qs_scalar volts, amps;
+    qs_vehicle_supply(&v, &volts, &amps);
+    QS_CHECK(volts == 0 && amps == 0);
+    const qs_scalar cmd[4] = { 800, 800, 800, 800 };
+    QS_CHECK_INT(qs_vehicle_step(&v, cmd), QS_OK);
+    const char *const keys[3] = { "wind_y_m_s", "turb_sigma_w_m_s", "battery_capacity_ah" };
+    for (int k = 0; k < 3; k++) {
+        qs_params q = p;
+        *qs_params_field(&q, (size_t)qs_params_key_index(keys[k])) = QS_K(1.0);
+        QS_CHECK_INT(qs_vehicle_init_class(&v, &qs_model_rigid, &q, &f, QS_K(0.001), &none),
+                     QS_ERR_NO_EFFECTS);
+        /* ... and taken with them. */
+        const qs_vehicle_opts with = { .no_ground = true, .effects = &qs_vehicle_effects };
+        QS_CHECK_INT(qs_vehicle_init_class(&v, &qs_model_rigid, &q, &f, QS_K(0.001), &with),
+                     QS_OK);
+        QS_CHECK(v.fx == &qs_vehicle_effects);
+    }
+}
+
 int main(void)
 {
     test_guard_nan(QS_MODEL_PAPER);
@@ -396,5 +428,6 @@ int main(void)
     test_ground_start();
     test_rotor_gains();
     test_battery_sag();
+    test_no_effects();
     return qs_test_finish("test_vehicle");
 }
