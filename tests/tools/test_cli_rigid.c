@@ -160,9 +160,9 @@ static void test_free_fall(void)
             eother = fmax(eother, fabs(at(&c, i, COL_GPS_VX + k) - at(&c, i, COL_VX + k)));
             eother = fmax(eother, fabs(at(&c, i, COL_WIND_X + k)));
         }
-        QS_CHECK_NEAR(at(&c, i, COL_MAG_X), 5e-5 * 0.5, 1e-15);
-        QS_CHECK_NEAR(at(&c, i, COL_MAG_X + 1), 0, 1e-15);
-        QS_CHECK_NEAR(at(&c, i, COL_MAG_X + 2), -5e-5 * sqrt(0.75), 1e-15);
+        QS_CHECK_NEAR(at(&c, i, COL_MAG_X), 5e-5 * 0.5, tol(1e-15, 1e-11));
+        QS_CHECK_NEAR(at(&c, i, COL_MAG_X + 1), 0, tol(1e-15, 1e-11));
+        QS_CHECK_NEAR(at(&c, i, COL_MAG_X + 2), -5e-5 * sqrt(0.75), tol(1e-15, 1e-11));
         QS_CHECK_NEAR(at(&c, i, COL_BATTERY_V), 4 * 4.173, tol(1e-12, 1e-5));
         QS_CHECK(at(&c, i, COL_BATTERY_A) == 0.0);
     }
@@ -805,7 +805,7 @@ static void test_effects(void)
         printf("  0.5 Ah 4S at full throttle: %.3f V, %.2f A at 0.2 s, rotor %.2f rad/s; "
                "|omega - cmd V / V_full| <= %.2g\n", at(&c, 200, COL_BATTERY_V),
                at(&c, 200, COL_BATTERY_A), at(&c, 200, COL_OMEGA1), worst);
-        QS_CHECK(worst < 1e-9);
+        QS_CHECK(worst < tol(1e-9, 2e-4)); /* float: V_full and the scale in float */
         QS_CHECK(at(&c, 200, COL_BATTERY_V) < vfull - 1.0); /* I R of ~35 A on 50 mOhm */
     }
     csv_free(&c);
