@@ -99,7 +99,7 @@ qs_err qs_battery_init(qs_battery *b, const qs_params *p)
     b->cells = p->battery_cells;
     b->capacity_c = p->battery_capacity_ah * QS_K(3600.0);
     b->resistance_ohm = p->battery_resistance_ohm;
-    b->inv_efficiency = QS_K(1.0) / p->motor_efficiency;
+    b->inv_efficiency = p->motor_efficiency > 0 ? QS_K(1.0) / p->motor_efficiency : QS_K(0.0);
     b->v_full_v = b->cells * OCV_FULL_V;
     b->inv_capacity_1_c = b->ideal ? QS_K(0.0) : QS_K(1.0) / b->capacity_c;
     b->half_conductance_s = b->resistance_ohm > 0 ? QS_K(0.5) / b->resistance_ohm : QS_K(0.0);

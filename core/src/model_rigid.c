@@ -60,7 +60,8 @@ qs_err qs_rigid_init(qs_rigid_model *m, const qs_params *p, const qs_frame *f, b
         m->rotor_pos_m[i][2] = f->rotor[i].z_m;
         m->rotor_b_n_s2[i] = f->rotor[i].thrust_coeff_n_s2;
     }
-    m->rotor_drag_n_s2_m = p->rotor_drag_n_s2_m;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        m->rotor_drag_n_s2_m[i] = p->rotor_drag_n_s2_m;
     m->has_rotor_drag = p->rotor_drag_n_s2_m > 0;
     const qs_scalar quad[3] = { p->drag_quad_x_n_s2_m2, p->drag_quad_y_n_s2_m2,
                                 p->drag_quad_z_n_s2_m2 };
@@ -70,9 +71,7 @@ qs_err qs_rigid_init(qs_rigid_model *m, const qs_params *p, const qs_frame *f, b
     }
     /* Ground effect needs the ground; without it the vehicle flies in free air. */
     m->has_ge = ground && p->ground_effect_radius_m > 0;
-    const qs_scalar quarter_r = p->ground_effect_radius_m * QS_K(0.25);
-    m->ge_r2_16_m2 = quarter_r * quarter_r;
-    m->ge_h_min_m = p->ground_effect_radius_m * QS_K(0.5);
+    m->ge_inv_r_1_m = m->has_ge ? QS_K(1.0) / p->ground_effect_radius_m : QS_K(0.0);
     m->has_air = m->has_drag || m->has_quad || m->has_rotor_drag;
     m->has_extras = m->has_air || m->has_damp || m->has_ge;
 
@@ -223,7 +222,7 @@ static __attribute__((noinline)) void contact_after_step(const qs_rigid_model *m
  * velocity v_a = R^T (v - wind); each rotor's drag on its hub's air velocity v_a + w x r_i
  * in the rotor plane, -c_r Omega_i (v_x, v_y, 0) at r_i (Gazebo's rotorDragCoefficient,
  * after Martin and Salaun 2010); ground effect as extra thrust (g_i - 1) T_i at r_i, with
- * g_i - 1 = k / (h_i^2 - k), k = (R_r / 4)^2 (Cheeseman and Bennett 1955), the hub height
+ * g_i - 1 = 1 / (16 (h_i / R_r)^2 - 1) (Cheeseman and Bennett 1955), the hub height
  * held at R_r / 2 and above, where the law stops being valid (g <= 4/3).
  */
 static void aero_body(const qs_rigid_model *m, const qs_scalar *x, const qs_scalar *omega,
@@ -250,7 +249,7 @@ static void aero_body(const qs_rigid_model *m, const qs_scalar *x, const qs_scal
             qs_scalar fx = 0, fy = 0;
             for (int i = 0; i < QS_ROTOR_COUNT; i++) {
                 const qs_scalar *rp = m->rotor_pos_m[i];
-                const qs_scalar k = -m->rotor_drag_n_s2_m * omega[i];
+                const qs_scalar k = -m->rotor_drag_n_s2_m[i] * omega[i];
                 const qs_scalar f0 = k * (va[0] + q * rp[2] - rr * rp[1]);
                 const qs_scalar f1 = k * (va[1] + rr * rp[0] - p * rp[2]);
                 fx += f0;
@@ -267,12 +266,15 @@ static void aero_body(const qs_rigid_model *m, const qs_scalar *x, const qs_scal
         qs_scalar fz = 0;
         for (int i = 0; i < QS_ROTOR_COUNT; i++) {
             const qs_scalar *rp = m->rotor_pos_m[i];
-            qs_scalar h = x[QS_RIGID_Z] + r[2][0] * rp[0] + r[2][1] * rp[1] + r[2][2] * rp[2];
-            if (!(h > m->ge_h_min_m))
-                h = m->ge_h_min_m;
-            /* The one division of the step: a fixed-point backend takes its reciprocal. */
-            const qs_scalar dt_n = m->rotor_b_n_s2[i] * omega[i] * omega[i] * m->ge_r2_16_m2 /
-                                   (h * h - m->ge_r2_16_m2);
+            const qs_scalar h = x[QS_RIGID_Z] + r[2][0] * rp[0] + r[2][1] * rp[1] + r[2][2] * rp[2];
+            /* g - 1 = 1 / (16 (h / R)^2 - 1), h / R held at 1/2 and above: in the ratio, no
+               product of small lengths underflows (a tiny R gives g - 1 = 0, not 0 / 0).
+               The one division of the step: a fixed-point backend takes its reciprocal. */
+            qs_scalar s = h * m->ge_inv_r_1_m;
+            if (!(s > QS_K(0.5)))
+                s = QS_K(0.5);
+            const qs_scalar dt_n = m->rotor_b_n_s2[i] * omega[i] * omega[i] /
+                                   (QS_K(16.0) * s * s - QS_K(1.0));
             fz += dt_n;
             tau[0] += rp[1] * dt_n;
             tau[1] -= rp[0] * dt_n;

@@ -58,7 +58,7 @@ const qs_param_key qs_param_keys[QS_PARAM_KEY_COUNT] = {
     KEY(turb_sigma_u_m_s, "rigid: Dryden turbulence intensity along the mean wind", 0.0, 20.0),
     KEY(turb_sigma_v_m_s, "rigid: Dryden turbulence intensity across it", 0.0, 20.0),
     KEY(turb_sigma_w_m_s, "rigid: Dryden turbulence intensity, vertical", 0.0, 20.0),
-    KEY(turb_alt_m, "rigid: altitude of the turbulence scale lengths (MIL-F-8785C)", 0.5, 304.8),
+    KEY(turb_alt_m, "rigid: altitude of the turbulence scale lengths (MIL-F-8785C)", 0.0, 304.8),
     KEY(ground_effect_radius_m, "rigid: rotor radius for ground effect (0 = off)", 0.0, 2.0),
     KEY(gyro_range_rad_s, "gyro range, clipped per axis (0 = none)", 0.0, 200.0),
     KEY(accel_range_m_s2, "accelerometer range, clipped per axis (0 = none)", 0.0, 2000.0),
@@ -86,7 +86,7 @@ const qs_param_key qs_param_keys[QS_PARAM_KEY_COUNT] = {
     KEY(battery_capacity_ah, "battery: capacity (0 = ideal supply)", 0.0, 1000.0),
     KEY(battery_resistance_ohm, "battery: internal resistance of the pack", 0.0, 10.0),
     KEY(battery_soc, "battery: state of charge at t = 0", 0.0, 1.0),
-    KEY(motor_efficiency, "battery: motor and ESC efficiency, shaft / electrical power", 0.05, 1.0),
+    KEY(motor_efficiency, "battery: motor and ESC efficiency, shaft / electrical power", 0.0, 1.0),
 #define ROTOR_KEYS(i, n)                                                                          \
     { "rotor" #n "_x_m", offsetof(qs_params, rotor_x_m[i]), "rotor " #n ": position x (forward)", \
       -5.0, 5.0 },                                                                                \
@@ -218,6 +218,25 @@ qs_err qs_params_validate(const qs_params *p, bool strict, qs_params_report *rep
             if (first == QS_OK)
                 first = QS_ERR_NOT_WHOLE;
         }
+    }
+    /* What an effect that is on needs: the turbulence its scale lengths' altitude (the
+       MIL-F-8785C forms hold from 0.5 m), a pack its cells and an efficiency. */
+    const bool turbulent = p->turb_sigma_u_m_s > 0 || p->turb_sigma_v_m_s > 0 ||
+                           p->turb_sigma_w_m_s > 0;
+    if (turbulent && p->turb_alt_m < QS_K(0.5)) {
+        report_value(rep, QS_ERR_RANGE, "turb_alt_m", (double)p->turb_alt_m, 0.5, 304.8);
+        if (first == QS_OK)
+            first = QS_ERR_RANGE;
+    }
+    if (p->battery_capacity_ah > 0 && !(p->battery_cells > 0)) {
+        (void)report(rep, QS_ERR_NONPOSITIVE, "battery_cells", false);
+        if (first == QS_OK)
+            first = QS_ERR_NONPOSITIVE;
+    }
+    if (p->battery_cells > 0 && !(p->motor_efficiency > 0)) {
+        (void)report(rep, QS_ERR_NONPOSITIVE, "motor_efficiency", false);
+        if (first == QS_OK)
+            first = QS_ERR_NONPOSITIVE;
     }
     /* The GPS holds the fixes still in flight (qs/sensors.h): latency x rate of them. */
     if (p->gps_rate_hz > 0 && (double)p->gps_latency_s * (double)p->gps_rate_hz > QS_GPS_MAX_IN_FLIGHT) {

@@ -112,9 +112,15 @@ qs_err qs_step_check(const qs_params *p, const qs_frame *f, bool rigid, bool gro
         const qs_scalar quad =
             max2(max2(p->drag_quad_x_n_s2_m2, p->drag_quad_y_n_s2_m2), p->drag_quad_z_n_s2_m2);
         const qs_scalar rotor_drag = p->rotor_drag_n_s2_m * p->omega_max_rad_s;
+        /* The airspeed: flight plus the mean wind plus 3 sigma of the turbulence. */
+        const qs_scalar wind = qs_sqrt(p->wind_x_m_s * p->wind_x_m_s +
+                                       p->wind_y_m_s * p->wind_y_m_s +
+                                       p->wind_z_m_s * p->wind_z_m_s);
+        const qs_scalar sigma =
+            max2(max2(p->turb_sigma_u_m_s, p->turb_sigma_v_m_s), p->turb_sigma_w_m_s);
+        const qs_scalar airspeed = QS_K(QS_STEP_CHECK_AIRSPEED_M_S) + wind + QS_K(3.0) * sigma;
         r->rate_1_s[QS_STIFF_DRAG] =
-            (drag + QS_K(4.0) * rotor_drag +
-             QS_K(2.0) * quad * QS_K(QS_STEP_CHECK_AIRSPEED_M_S)) / p->mass_kg;
+            (drag + QS_K(4.0) * rotor_drag + QS_K(2.0) * quad * airspeed) / p->mass_kg;
         /* The rotor drag's moment on a rotation, sum c_r Omega r_i^2, as a damping. */
         qs_scalar r2 = 0;
         for (int i = 0; i < QS_ROTOR_COUNT; i++)

@@ -101,6 +101,7 @@ qs_err qs_vehicle_init_class(qs_vehicle *v, const qs_model_class *cls, const qs_
     v->dt_s = dt_s;
     for (int i = 0; i < QS_ROTOR_COUNT; i++)
         v->rotor_d_n_m_s2[i] = f->rotor[i].drag_coeff_n_m_s2;
+    v->rotor_drag_base_n_s2_m = p->rotor_drag_n_s2_m;
     v->fx = opts != NULL ? opts->effects : NULL;
     if (err == QS_OK && v->fx != NULL) {
         err = v->fx->init(v, p, dt_s, opts->seed);
@@ -250,11 +251,18 @@ qs_err qs_vehicle_set_rotor_gains(qs_vehicle *v, const qs_frame *f,
         return QS_ERR_ARG;
     const qs_err err = qs_mixer_init_gains(
         v->model == QS_MODEL_RIGID ? &v->m.rigid.mixer : &v->m.paper.mixer, f, gain);
-    if (err == QS_OK && v->model == QS_MODEL_RIGID) {
-        for (int i = 0; i < QS_ROTOR_COUNT; i++) /* the ground effect's thrust, too */
+    if (err != QS_OK)
+        return err;
+    /* As the mixer's b_i and d_i: the ground effect's thrust, the rotor drag of a rotor and
+       its share of the shaft power. */
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        v->rotor_d_n_m_s2[i] = f->rotor[i].drag_coeff_n_m_s2 * gain[i];
+        if (v->model == QS_MODEL_RIGID) {
             v->m.rigid.rotor_b_n_s2[i] = f->rotor[i].thrust_coeff_n_s2 * gain[i];
+            v->m.rigid.rotor_drag_n_s2_m[i] = v->rotor_drag_base_n_s2_m * gain[i];
+        }
     }
-    return err;
+    return QS_OK;
 }
 
 /* The guard tripped: record the first non-finite state, else the largest. Out of line. */

@@ -383,6 +383,29 @@ static void test_turbulent_flight(void)
            a.wind.length_m[0] / a.wind.airspeed_m_s, diff);
 }
 
+/* A rotor radius the envelope takes but no real rotor has: the ground effect's ratio form
+   gives 0 extra thrust, never 0 / 0, with a hub on the ground and tilted over. */
+static void test_ground_effect_tiny_radius(void)
+{
+    qs_params p = preset("x500");
+    p.ground_effect_radius_m = (qs_scalar)1e-30;
+    static qs_vehicle v;
+    QS_CHECK_INT(setup(&v, &p, true), QS_OK);
+    const qs_scalar ps[3] = { 0, 0, QS_K(0.15) }, vs[3] = { 0, 0, 0 };
+    const qs_scalar e[3] = { QS_K(1.5707963), 0, 0 }, ws[3] = { 0, 0, 0 };
+    const qs_scalar oms[4] = { 300, 300, 300, 300 };
+    qs_rigid_state_from_euler(ps, vs, e, ws, oms, v.x);
+    qs_scalar f_b[3], dx[QS_RIGID_NX];
+    qs_rigid_specific_force(&v.m.rigid, NULL, v.x, f_b);
+    deriv(&v, dx);
+    for (int i = 0; i < 3; i++)
+        QS_CHECK(qs_isfinite(f_b[i]));
+    for (int i = 0; i < QS_RIGID_NX; i++)
+        QS_CHECK(qs_isfinite(dx[i]));
+    for (int k = 0; k < 100; k++)
+        QS_CHECK_INT(qs_vehicle_step(&v, oms), QS_OK);
+}
+
 int main(void)
 {
     test_rotor_drag_closed_form();
@@ -392,5 +415,6 @@ int main(void)
     test_ground_effect();
     test_step_check();
     test_turbulent_flight();
+    test_ground_effect_tiny_radius();
     return qs_test_finish("test_aero");
 }

@@ -288,8 +288,22 @@ static void test_effect_rules(void)
     QS_CHECK(rep.count >= 1 && strcmp(rep.items[0].key, "wind_x_m_s") == 0 &&
              rep.items[0].max == 50.0);
     q = p;
-    q.motor_efficiency = 0;
-    QS_CHECK_INT(qs_params_validate(&q, true, NULL), QS_ERR_NONPOSITIVE);
+    q.motor_efficiency = 0; /* with cells: the pack's current needs it */
+    QS_CHECK_INT(qs_params_validate(&q, true, &rep), QS_ERR_NONPOSITIVE);
+    QS_CHECK(rep.count >= 1 && strcmp(rep.items[0].key, "motor_efficiency") == 0);
+    q.battery_cells = 0; /* no supply model: not needed */
+    QS_CHECK_INT(qs_params_validate(&q, true, NULL), QS_OK);
+    q.battery_capacity_ah = QS_K(2.0); /* a pack with no cells */
+    QS_CHECK_INT(qs_params_validate(&q, true, &rep), QS_ERR_NONPOSITIVE);
+    QS_CHECK(rep.count >= 1 && strcmp(rep.items[0].key, "battery_cells") == 0);
+    /* The turbulence's altitude: free while it is off, at least 0.5 m when on. */
+    q = p;
+    q.turb_alt_m = 0;
+    QS_CHECK_INT(qs_params_validate(&q, true, NULL), QS_OK);
+    q.turb_sigma_w_m_s = QS_K(0.5);
+    QS_CHECK_INT(qs_params_validate(&q, true, &rep), QS_ERR_RANGE);
+    QS_CHECK(rep.count >= 1 && strcmp(rep.items[0].key, "turb_alt_m") == 0 &&
+             rep.items[0].min == 0.5);
     /* Every error code has its own text. */
     for (int code = -1; code >= -20; code--) {
         const char *s = qs_strerror(code);

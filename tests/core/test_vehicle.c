@@ -416,6 +416,33 @@ static void test_no_effects(void)
     }
 }
 
+/* The magnetometer's conventions, independent of its formula: declination east of north,
+   inclination down. Level and facing north (world x north, y west, z up = body x forward,
+   y left, z up): D = +90 deg puts the field along east (-y); I = +90 deg straight down (-z). */
+static void test_mag_conventions(void)
+{
+    qs_params p;
+    QS_CHECK_INT(qs_params_preset("x500", &p), QS_OK);
+    qs_frame f;
+    QS_CHECK_INT(qs_frame_from_params(&p, &f), QS_OK);
+    static qs_vehicle v;
+    const qs_vehicle_opts o = { .no_ground = true };
+    QS_CHECK_INT(qs_vehicle_init_opts(&v, QS_MODEL_RIGID, &p, &f, QS_K(0.001), &o), QS_OK);
+    const double pi = 3.14159265358979323846, b = 5e-5;
+    const double cases[2][2] = { { pi / 2, 0 }, { 0, pi / 2 } }; /* D, I */
+    const int axis[2] = { 1, 2 };
+    for (int k = 0; k < 2; k++) {
+        p.mag_declination_rad = (qs_scalar)cases[k][0];
+        p.mag_inclination_rad = (qs_scalar)cases[k][1];
+        qs_sensors s;
+        QS_CHECK_INT(qs_sensors_setup(&s, &p, 0, QS_K(0.001)), QS_OK);
+        qs_sensor_sample out;
+        QS_CHECK_INT(qs_vehicle_sense(&v, &s, &out), QS_OK);
+        for (int j = 0; j < 3; j++)
+            QS_CHECK_NEAR(out.mag_t[j], j == axis[k] ? -b : 0.0, 1e-6 * b);
+    }
+}
+
 int main(void)
 {
     test_guard_nan(QS_MODEL_PAPER);
@@ -429,5 +456,6 @@ int main(void)
     test_rotor_gains();
     test_battery_sag();
     test_no_effects();
+    test_mag_conventions();
     return qs_test_finish("test_vehicle");
 }

@@ -812,6 +812,9 @@ static void test_effects(void)
 
     RUN_ERR(ARGS("--model", "rigid", "--params", p_fast_imu, "--omega", "0,0,0,0"),
             "imu_rate_hz 2000 is above the physics rate 1/dt = 1000 Hz");
+    RUN_ERR(ARGS("--model", "rigid", "--params", p_fast_imu, "--omega", "0,0,0,0", "--dt",
+                 "0.0005001", "--duration", "0.5001"),
+            "imu_rate_hz 2000 is above the physics rate 1/dt = 1999.6 Hz");
     RUN_ERR(ARGS("--model", "rigid", "--params", p_gps_late, "--omega", "0,0,0,0"),
             "gps_latency_s 0.1 keeps more than 31 GPS fixes in flight at 1000 Hz");
 }

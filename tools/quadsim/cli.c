@@ -223,8 +223,8 @@ int cli_step_error(const char *cmd, const qs_params *p, const qs_frame *f, qs_mo
     }
     case QS_STIFF_DRAG:
         snprintf(what, sizeof what,
-                 " (drag_lin_*, drag_quad_* at 100 m/s and rotor_drag_n_s2_m at omega_max, over "
-                 "mass_kg %g)", (double)p->mass_kg);
+                 " (drag_lin_*, drag_quad_* at 100 m/s through the air and rotor_drag_n_s2_m at "
+                 "omega_max, over mass_kg %g)", (double)p->mass_kg);
         break;
     case QS_STIFF_DAMPING:
         snprintf(what, sizeof what,

@@ -406,8 +406,9 @@ int cmd_run(int argc, char **argv)
     if (rigid && qs_sensors_setup(&sensors, &p, seed, (qs_scalar)dt) != QS_OK) {
         /* The sensors sample at the physics steps; the GPS holds at most 31 fixes in flight. */
         const double rate = 1.0 / dt;
-        const char *key = (double)p.imu_rate_hz * dt > 1.0 + 1e-6 ? "imu_rate_hz"
-                          : (double)p.gps_rate_hz * dt > 1.0 + 1e-6 ? "gps_rate_hz" : NULL;
+        const double tol = QS_SENSORS_RATE_TOL; /* as qs_sensors_setup's */
+        const char *key = (double)p.imu_rate_hz * dt > 1.0 + tol ? "imu_rate_hz"
+                          : (double)p.gps_rate_hz * dt > 1.0 + tol ? "gps_rate_hz" : NULL;
         if (key != NULL)
             return cli_fail(CMD, "%s %g is above the physics rate 1/dt = %g Hz (the sensors "
                                  "sample at the model's steps)",

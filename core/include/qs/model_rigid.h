@@ -12,7 +12,8 @@
  *                      + sum_i (g_i - 1) b_i Omega_i^2 z_b          (ground effect)
  *                v_a = R(q)^T (v_w - wind_w), the air velocity in the body frame;
  *                P = diag(1, 1, 0) the rotor plane; g_i = 1 / (1 - (R_r / (4 h_i))^2),
- *                h_i >= R_r / 2 the hub height of rotor i above z = 0 (Cheeseman-Bennett)
+ *                h_i >= R_r / 2 the hub height of rotor i above z = 0 (Cheeseman-Bennett;
+ *                with the ground on only)
  *   d q/dt     = q (x) (0, w_b) / 2                           (Hamilton product)
  *   I dw_b/dt  = tau - w_b x (I w_b)                          (Euler's equation)
  *                tau = (U2, U3, U4)                           sum r_i x T_i - s_i d W_i z_b
@@ -102,10 +103,9 @@ typedef struct qs_rigid_model {
     /* Aerodynamics (README "Effects"): rotor drag c_r, quadratic drag / M, ground effect. */
     qs_scalar rotor_pos_m[QS_ROTOR_COUNT][3]; /* hubs, body frame */
     qs_scalar rotor_b_n_s2[QS_ROTOR_COUNT];   /* b_i (with the fault gains) */
-    qs_scalar rotor_drag_n_s2_m;              /* c_r */
+    qs_scalar rotor_drag_n_s2_m[QS_ROTOR_COUNT]; /* c_r per rotor (with the fault gains) */
     qs_scalar drag_quad_1_m[3];               /* drag_quad / M per body axis */
-    qs_scalar ge_r2_16_m2;                    /* (R_r / 4)^2 */
-    qs_scalar ge_h_min_m;                     /* R_r / 2: lowest hub height of the law */
+    qs_scalar ge_inv_r_1_m;                   /* 1 / R_r of the ground effect (0: off) */
     bool has_rotor_drag, has_quad, has_ge;
     bool has_air;                /* a term on the air velocity (drag of any kind) */
     /* Input of the next step, not a constant: the wind (world, m/s) the vehicle flies in

@@ -13,7 +13,8 @@
  *                          load, mu g / slip times the lever of the gear points
  *   drag                   (max_i drag_lin_i + 4 c_r omega_max                   2.78
  *                          + 2 max_i drag_quad_i V) / M: linear, rotor and
- *                          quadratic drag's Jacobians, V = 100 m/s of air
+ *                          quadratic drag's Jacobians, V = 100 m/s of flight
+ *                          + |mean wind| + 3 sigma of the turbulence
  *   rotational damping     ||I^-1 C||, C = damp_rot + c_r omega_max sum |r_i|^2  2.78
  *                          (the rotor drag's moment on a rotation)
  *   Euler coupling         max over spins w = rate_max e_a of ||J_E(w)||         2.5
@@ -40,7 +41,8 @@
 #include "qs/params.h"
 #include "qs/scalar.h"
 
-/* The airspeed the quadratic drag is checked for (wind envelope 50 m/s plus flight). */
+/* The flight speed through the air the quadratic drag is checked for (the wind and its
+   turbulence come on top). */
 #define QS_STEP_CHECK_AIRSPEED_M_S 100.0
 
 typedef enum qs_stiff_term {

@@ -143,6 +143,7 @@ typedef struct qs_vehicle {
     bool fx_step;              /* sag or turbulence: fx->after_step runs after each step */
     qs_scalar dt_s;            /* the step */
     qs_scalar rotor_d_n_m_s2[QS_ROTOR_COUNT]; /* d_i, for the motors' shaft power */
+    qs_scalar rotor_drag_base_n_s2_m; /* rotor_drag_n_s2_m, for the fault gains */
 } qs_vehicle;
 
 /*
@@ -231,7 +232,8 @@ qs_err qs_vehicle_check_ground_start(const qs_vehicle *v, qs_scalar *depth_m, qs
 
 /*
  * Rotor i's thrust and drag coefficients times gain[i] in [0, 1] from the next step on (a
- * damaged propeller, for fault injection; all 1 is the vehicle as set up). f: the rotor
+ * damaged propeller, for fault injection; all 1 is the vehicle as set up), and with them
+ * its rotor drag, ground effect and share of the shaft power. f: the rotor
  * table v was set up with (not kept in the vehicle, to spare its RAM). QS_ERR_ARG.
  */
 qs_err qs_vehicle_set_rotor_gains(qs_vehicle *v, const qs_frame *f,
