@@ -24,6 +24,7 @@ typedef struct regress_case {
     double value[QS_ROTOR_COUNT]; /* omega (rad/s), pulse (us) or DShot value */
     double ic[QS_IC_COUNT];       /* as --ic (model's initial-condition order) */
     uint32_t steps;               /* at dt = 1 ms */
+    bool effects;                 /* every physical effect on, the sensors hashed too */
 } regress_case;
 
 /* Initial-condition indices used below (qs_model_ic_name order). */
@@ -55,7 +56,42 @@ static const regress_case cases[REGRESS_CASE_COUNT] = {
       .ic = { [R_Z] = 10, [R_PHI] = 0.3, [R_THETA] = -0.2, [R_PSI] = 0.5, [R_P] = 1.0,
               [R_Q] = -0.5, [R_R] = 0.3 },
       .steps = 3000 },
+    /* Every physical effect on (README "Effects"): the aerodynamics in a gusty wind, a real
+       pack, and the sensors' realism (their noise generators in double: soft-float on the
+       M3 and M4F, hardware on the host and the M7, the same bits). */
+    { .name = "rigid-effects-gusty", .preset = "x500", .model = QS_MODEL_RIGID,
+      .drive = DRIVE_OMEGA, .no_ground = true, .value = { 780, 760, 775, 765 },
+      .ic = { [R_Z] = 10, [R_PHI] = 0.1, [R_P] = 0.2 }, .steps = 1000, .effects = true },
 };
+
+/* The effects of the rigid-effects case, over its preset. */
+static void all_effects(qs_params *p)
+{
+    p->drag_lin_x_n_s_m = p->drag_lin_y_n_s_m = p->drag_lin_z_n_s_m = QS_K(0.1);
+    p->drag_quad_x_n_s2_m2 = p->drag_quad_y_n_s2_m2 = p->drag_quad_z_n_s2_m2 = QS_K(0.02);
+    p->wind_x_m_s = QS_K(3.0);
+    p->wind_y_m_s = QS_K(-1.0);
+    p->turb_sigma_u_m_s = p->turb_sigma_v_m_s = QS_K(1.0);
+    p->turb_sigma_w_m_s = QS_K(0.5);
+    p->battery_capacity_ah = QS_K(1.0);
+    p->battery_resistance_ohm = QS_K(0.05);
+    p->gyro_noise_density_rad_s_rthz = QS_K(8.7e-4);
+    p->accel_noise_density_m_s2_rthz = QS_K(6.4e-3);
+    p->gyro_bias_walk_rad_s2_rthz = QS_K(4e-5);
+    p->accel_bias_walk_m_s3_rthz = QS_K(6e-3);
+    p->gyro_range_rad_s = QS_K(34.9);
+    p->accel_range_m_s2 = QS_K(20.0); /* low enough that some samples clip */
+    p->vib_accel_m_s2_per_rad2_s2 = QS_K(1e-5);
+    p->vib_gyro_rad_s_per_rad2_s2 = QS_K(3e-8);
+    p->imu_rate_hz = QS_K(500.0);
+    p->imu_decimation = QS_K(2.0);
+    p->mag_noise_t = QS_K(1e-7);
+    p->gps_rate_hz = QS_K(10.0);
+    p->gps_latency_s = QS_K(0.1);
+    p->gps_pos_noise_m = QS_K(0.5);
+    p->gps_alt_noise_m = QS_K(0.8);
+    p->gps_vel_noise_m_s = QS_K(0.05);
+}
 
 #define DT_S 0.001
 #define DT_US 1000u
@@ -110,13 +146,18 @@ qs_err regress_begin(regress_run *r, unsigned i)
     qs_err err = qs_params_preset(c->preset != NULL ? c->preset : "paper-table1", &p);
     if (err != QS_OK)
         return err;
+    if (c->effects)
+        all_effects(&p);
     qs_frame frame; /* paper-table1: the paper's numbering; a vehicle: its own */
     if ((err = c->preset != NULL ? qs_frame_from_params(&p, &frame)
                                  : qs_frame_preset(QS_FRAME_PAPER, &p, &frame)) != QS_OK)
         return err;
-    const qs_vehicle_opts opts = { .no_ground = c->no_ground };
+    const qs_vehicle_opts opts = { .no_ground = c->no_ground, .seed = 7 };
     err = qs_vehicle_init_opts(&r->vehicle, c->model, &p, &frame, QS_K(DT_S), &opts);
     if (err != QS_OK)
+        return err;
+    r->sensed = c->effects;
+    if (r->sensed && (err = qs_sensors_setup(&r->sensors, &p, 7, QS_K(DT_S))) != QS_OK)
         return err;
 
     qs_scalar ic[QS_IC_COUNT];
@@ -152,6 +193,11 @@ qs_err regress_begin(regress_run *r, unsigned i)
     qs_vehicle_set_ic(&r->vehicle, ic);
     if (c->drive == DRIVE_SCENARIO)
         (void)qs_vehicle_rest_on_ground(&r->vehicle);
+    if (r->sensed) {
+        qs_sensor_truth t;
+        (void)qs_vehicle_truth(&r->vehicle, &t);
+        qs_sensors_update(&r->sensors, &t);
+    }
 
     if (c->drive != DRIVE_OMEGA) {
         r->use_loop = true;
@@ -190,6 +236,23 @@ int regress_step(regress_run *r)
     else
         qs_vehicle_step(&r->vehicle, r->omega_cmd);
     r->hash = hash_state(r->hash, r->vehicle.x, qs_model_state_size(r->vehicle.model));
+    if (r->sensed) {
+        qs_sensor_truth t;
+        (void)qs_vehicle_truth(&r->vehicle, &t);
+        qs_sensors_update(&r->sensors, &t);
+        qs_sensor_sample s;
+        qs_sensors_read(&r->sensors, &t, &s);
+        qs_scalar extra[18];
+        memcpy(extra, s.gyro_rad_s, sizeof s.gyro_rad_s);
+        memcpy(&extra[3], s.accel_m_s2, sizeof s.accel_m_s2);
+        memcpy(&extra[6], s.mag_t, sizeof s.mag_t);
+        memcpy(&extra[9], s.gps_pos_m, sizeof s.gps_pos_m);
+        memcpy(&extra[12], s.gps_vel_m_s, sizeof s.gps_vel_m_s);
+        extra[15] = s.baro_pa;
+        extra[16] = r->vehicle.battery.voltage_v;
+        extra[17] = r->vehicle.m.rigid.wind_w_m_s[0];
+        r->hash = hash_state(r->hash, extra, 18);
+    }
     return r->vehicle.steps < r->total_steps ? 1 : 0;
 }
 

@@ -7,7 +7,8 @@
  *
  * and ctest compares the two outputs byte for byte. hash is 64-bit FNV-1a over the bits of
  * every state value after every step (least significant byte first, so independent of the
- * byte order), so any difference in any step shows; the final state, printed like C's %a,
+ * byte order), and for the effects case of the sensors' readings, the pack's voltage and the
+ * wind too, so any difference in any step shows; the final state, printed like C's %a,
  * makes a difference readable.
  *
  * A case runs through the HAL's fixed-step loop (hal/loop.h) when it drives ESCs, on a
@@ -26,7 +27,7 @@
 #include "qs/vehicle.h"
 
 /* Number of cases; their names are regress_case_name(0 .. REGRESS_CASE_COUNT - 1). */
-#define REGRESS_CASE_COUNT 7
+#define REGRESS_CASE_COUNT 8
 
 /* Longest output line of a case, with its terminating NUL. */
 #define REGRESS_LINE_MAX 768
@@ -46,6 +47,8 @@ typedef struct regress_run {
     uint32_t dt_us;
     uint64_t total_steps;
     uint64_t hash;
+    bool sensed;          /* the sensors' readings are hashed too (realism updated each step) */
+    qs_sensors sensors;
 } regress_run;
 
 /* Name of case i ("paper-omega-tilted", ...), NULL past the end. */
