@@ -2,6 +2,7 @@ add_executable(quadsim
   quadsim/main.c
   quadsim/cli.c
   quadsim/cmd_run.c
+  quadsim/cmd_hil.c
   quadsim/hold.c
   quadsim/cmd_params.c
   quadsim/cmd_bench.c

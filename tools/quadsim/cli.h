@@ -126,6 +126,7 @@ bool cli_is_help(const char *arg);
 
 /* Subcommands: return the exit code. argv[0] is the subcommand name. */
 int cmd_run(int argc, char **argv);
+int cmd_hil(int argc, char **argv);
 int cmd_params(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_fig2(int argc, char **argv);

@@ -13,6 +13,7 @@ static const char usage[] =
     "\n"
     "commands:\n"
     "  run      simulate and write the state as CSV\n"
+    "  hil      fly a flight stack's SITL against the model (Betaflight), in real time\n"
     "  params   print a parameter set in the file format, with derived figures\n"
     "  lin      linearise about an operating point: A, B, eigenvalues, stability\n"
     "  fig2     the paper's Figure-2 perturbation cases on the nonlinear model\n"
@@ -45,6 +46,8 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "run") == 0)
         return cmd_run(argc - 1, argv + 1);
+    if (strcmp(cmd, "hil") == 0)
+        return cmd_hil(argc - 1, argv + 1);
     if (strcmp(cmd, "params") == 0)
         return cmd_params(argc - 1, argv + 1);
     if (strcmp(cmd, "bench") == 0)

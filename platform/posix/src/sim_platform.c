@@ -49,6 +49,11 @@ void posix_sim_init(posix_sim *sim, const qs_vehicle *v, double dt_s, uint64_t t
 
 void posix_csv_header(FILE *f, qs_model_id id, bool with_faults)
 {
+    posix_csv_header_extra(f, id, with_faults, NULL);
+}
+
+void posix_csv_header_extra(FILE *f, qs_model_id id, bool with_faults, const char *extra)
+{
     if (id == QS_MODEL_RIGID)
         fputs("t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,"
               "p_rad_s,q_rad_s,r_rad_s,omega1_rad_s,omega2_rad_s,omega3_rad_s,omega4_rad_s,"
@@ -60,7 +65,11 @@ void posix_csv_header(FILE *f, qs_model_id id, bool with_faults)
         fputs("t_s,x_m,vx_m_s,y_m,vy_m_s,z_m,vz_m_s,phi_rad,dphi_rad_s,theta_rad,dtheta_rad_s,"
               "psi_rad,dpsi_rad_s,omega1_rad_s,omega2_rad_s,omega3_rad_s,omega4_rad_s",
               f);
-    fputs(with_faults ? ",faults\n" : "\n", f);
+    if (with_faults)
+        fputs(",faults", f);
+    if (extra != NULL)
+        fprintf(f, ",%s", extra);
+    fputc('\n', f);
 }
 
 static void put_values(FILE *f, const qs_scalar *x, size_t n)
@@ -69,21 +78,30 @@ static void put_values(FILE *f, const qs_scalar *x, size_t n)
         fprintf(f, ",%.17g", (double)x[i]);
 }
 
-/* The row's end: the fault mask when there are faults. */
-static void end_row(FILE *f, const hal_faults *faults)
+/* The row's end: the fault mask when there are faults, then the extra values. */
+static void end_row(FILE *f, const hal_faults *faults, const double *extra, size_t n_extra)
 {
     if (faults != NULL)
         fprintf(f, ",%" PRIu32, faults->active);
+    for (size_t i = 0; i < n_extra; i++)
+        fprintf(f, ",%.17g", extra[i]);
     fputc('\n', f);
 }
 
 void posix_csv_row(FILE *f, const qs_vehicle *v, const qs_sensors *s, const hal_faults *faults,
                    double dt_s)
 {
+    posix_csv_row_extra(f, v, s, faults, dt_s, NULL, 0);
+}
+
+void posix_csv_row_extra(FILE *f, const qs_vehicle *v, const qs_sensors *s,
+                         const hal_faults *faults, double dt_s, const double *extra,
+                         size_t n_extra)
+{
     fprintf(f, "%.17g", (double)v->steps * dt_s);
     if (v->model != QS_MODEL_RIGID) {
         put_values(f, v->x, qs_model_state_size(v->model));
-        end_row(f, faults);
+        end_row(f, faults, extra, n_extra);
         return;
     }
     qs_scalar euler[3];
@@ -110,7 +128,7 @@ void posix_csv_row(FILE *f, const qs_vehicle *v, const qs_sensors *s, const hal_
     qs_scalar supply[2];
     qs_vehicle_supply(v, &supply[0], &supply[1]);
     put_values(f, supply, 2);
-    end_row(f, faults);
+    end_row(f, faults, extra, n_extra);
 }
 
 int posix_sim_publish(void *context, const qs_vehicle *v)

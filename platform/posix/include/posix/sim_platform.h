@@ -42,6 +42,9 @@ void posix_sim_init(posix_sim *sim, const qs_vehicle *v, double dt_s, uint64_t t
 /* CSV header line of model id (column names with units); with_faults adds `faults`. */
 void posix_csv_header(FILE *f, qs_model_id id, bool with_faults);
 
+/* The same with extra column names (a comma-separated list, or NULL) at the end. */
+void posix_csv_header_extra(FILE *f, qs_model_id id, bool with_faults, const char *extra);
+
 /*
  * One CSV row of v at t = v->steps * dt_s, every value as %.17g. The rigid model's row
  * adds Euler angles, the sensors' readings (s; NULL reads as ideal sensors at sea level)
@@ -50,6 +53,11 @@ void posix_csv_header(FILE *f, qs_model_id id, bool with_faults);
  */
 void posix_csv_row(FILE *f, const qs_vehicle *v, const qs_sensors *s, const hal_faults *faults,
                    double dt_s);
+
+/* The same with n_extra more values (%.17g) at the end. */
+void posix_csv_row_extra(FILE *f, const qs_vehicle *v, const qs_sensors *s,
+                         const hal_faults *faults, double dt_s, const double *extra,
+                         size_t n_extra);
 
 /* The publish callback: advances the sensors (with IMU realism) and writes the row when the
    step is due. Called at step 0 and after every step. */
