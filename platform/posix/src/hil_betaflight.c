@@ -49,12 +49,18 @@ unsigned posix_bf_poll(posix_bf *b)
             continue;
         }
         take(b, pwm, count);
+        b->raw_seen = true;
         got++;
     }
     while ((n = posix_udp_recv(&b->servo, buf, sizeof buf)) >= 0) {
         float speed[4];
         if (hal_bf_servo_decode(buf, (size_t)n, speed) != QS_OK) {
             b->count.malformed++;
+            continue;
+        }
+        /* Betaflight sends both packets every loop: the pulse widths win once seen. */
+        if (b->raw_seen) {
+            b->count.speeds_ignored++;
             continue;
         }
         float pulse[4];

@@ -4,7 +4,9 @@
  *
  *   base + 0 (9001): servo_packet_raw in, pulse widths in us    (bound here)
  *   base + 1 (9002): servo_packet in, motor speeds 0..1          (bound here) taken as the
- *                    pulse 1000 + 1000 speed us
+ *                    pulse 1000 + 1000 speed us, until the first servo_packet_raw (Betaflight
+ *                    sends both every loop; the pulse widths are then used, the speeds
+ *                    counted as ignored)
  *   base + 2 (9003): fdm_packet out, to Betaflight
  *   base + 3 (9004): rc_packet out, to Betaflight
  *
@@ -28,6 +30,8 @@ typedef struct posix_bf_counters {
     uint64_t malformed; /* ignored: wrong length, a value not finite, > 16 motors */
     uint64_t out;       /* fdm and rc packets sent */
     uint64_t dropped;   /* sends that failed */
+    uint64_t speeds_ignored; /* servo_packets once servo_packet_raw arrives (Betaflight sends
+                                both every loop; the pulse widths are used) */
 } posix_bf_counters;
 
 typedef struct posix_bf {
@@ -37,6 +41,7 @@ typedef struct posix_bf {
     float pulse_us[4];         /* each motor's latest pulse */
     bool fresh[4];             /* a pulse arrived since the last step read it */
     bool unused;               /* a packet arrived since the last step */
+    bool raw_seen;             /* a servo_packet_raw has arrived: servo_packets are ignored */
     posix_bf_counters count;
 } posix_bf;
 
