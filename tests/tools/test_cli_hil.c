@@ -388,6 +388,72 @@ static void test_lockstep(void)
     free(err);
 }
 
+/*
+ * Betaflight's commands through the whole path (its motor order and props-in spins, the ESCs,
+ * the motor map, the rotor table): its mixer's outputs for roll right, pitch forward and
+ * yaw right (QUADX, motors 1 rear-right CW, 2 front-right CCW, 3 rear-left CCW, 4 front-left
+ * CW): roll right raises the left pair (3, 4), pitch forward (nose down) the rear pair (1, 3),
+ * yaw right (clockwise from above) the counter-clockwise pair (2, 3), whose drag torque turns
+ * the body the other way. In lockstep: 1 s of a climb off the ground, then 0.1 s of the
+ * command (+-10 us about 1450 us). Expected body rates in the model's frames (FLU): p > 0
+ * (rolling right side down), q > 0 (nose down), r < 0 (clockwise), each alone.
+ */
+static void test_command_directions(void)
+{
+    static const int raise[3][2] = { { 3, 4 }, { 1, 3 }, { 2, 3 } };
+    static const char *const names[3] = { "roll right", "pitch forward", "yaw right" };
+    for (int axis = 0; axis < 3; axis++) {
+        /* The peer's pulses: 1700 us for 1 s (off the ground), then 1450 +- 10 us. */
+        const uint16_t base = (uint16_t)(19161 + 4 * axis);
+        const int fdm = udp_bind((uint16_t)(base + 2)), tx = socket(AF_INET, SOCK_DGRAM, 0);
+        QS_CHECK(fdm >= 0 && tx >= 0);
+        char b[16];
+        snprintf(b, sizeof b, "%u", (unsigned)base);
+        int cerr = 0;
+        const pid_t pid = spawn_q(ARGS("hil", "--protocol", "betaflight", "--ports", b,
+                                       "--duration", "1.1", "--lockstep", "--log", p_log),
+                                  NULL, NULL, NULL, &cerr);
+        QS_CHECK(pid > 0);
+        int n = 0;
+        const double t0 = now_s();
+        while (n < 1101 && now_s() - t0 < 20) {
+            struct pollfd p = { .fd = fdm, .events = POLLIN };
+            if (poll(&p, 1, 100) <= 0)
+                continue;
+            uint8_t buf[256];
+            if (recv(fdm, buf, sizeof buf, 0) != HAL_BF_FDM_BYTES)
+                continue;
+            n++;
+            float pwm[HAL_BF_PWM_CHANNELS] = { 0 };
+            for (int m = 0; m < 4; m++) {
+                const bool up = m + 1 == raise[axis][0] || m + 1 == raise[axis][1];
+                pwm[m] = n <= 1000 ? 1700.0f : up ? 1460.0f : 1440.0f;
+            }
+            uint8_t raw[HAL_BF_SERVO_RAW_BYTES];
+            (void)hal_bf_servo_raw_encode(4, pwm, raw);
+            udp_send(tx, base, raw, sizeof raw);
+        }
+        QS_CHECK(wait_q(pid, 10) == 0);
+        close(fdm);
+        close(tx);
+        size_t len;
+        char *log = read_all(p_log, &len);
+        csv c = csv_parse(log != NULL ? log : "", log != NULL ? len : 0);
+        QS_CHECK(c.rows == 1101);
+        if (c.rows == 1101) {
+            const double d[3] = { at(&c, 1100, 14), at(&c, 1100, 15), at(&c, 1100, 16) };
+            printf("  Betaflight's %s: after 0.1 s p %+.4f q %+.4f r %+.4f rad/s\n", names[axis],
+                   d[0], d[1], d[2]);
+            QS_CHECK(axis == 2 ? d[2] < -0.01 : d[axis] > 0.01);
+            for (int k = 0; k < 3; k++)
+                if (k != axis)
+                    QS_CHECK(fabs(d[k]) < 0.01 * fabs(d[axis]));
+        }
+        csv_free(&c);
+        free(log);
+    }
+}
+
 static void test_bad_input(void)
 {
     ERR(ARGS("hil"), "give --protocol betaflight");
@@ -437,6 +503,7 @@ int main(int argc, char **argv)
     test_rc_and_sigint();
     test_realtime_loop();
     test_lockstep();
+    test_command_directions();
     scratch_teardown(ARGS("fly.rc", "bad.rc", "hil.csv"));
     return qs_test_finish("test_cli_hil");
 }
