@@ -9,18 +9,18 @@
 #define EARTH_R_M 6378137.0
 #define PI 3.14159265358979323846
 
-/* Little-endian stores and loads, whatever the host's byte order. */
-static uint8_t *put_u64(uint8_t *p, uint64_t v)
+/* Little-endian stores and loads of n bytes, whatever the host's byte order. */
+static uint8_t *put_le(uint8_t *p, uint64_t v, int n)
 {
-    for (int k = 0; k < 8; k++)
+    for (int k = 0; k < n; k++)
         p[k] = (uint8_t)(v >> (8 * k));
-    return p + 8;
+    return p + n;
 }
 
-static uint64_t get_u64(const uint8_t *p)
+static uint64_t get_le(const uint8_t *p, int n)
 {
     uint64_t v = 0;
-    for (int k = 0; k < 8; k++)
+    for (int k = 0; k < n; k++)
         v |= (uint64_t)p[k] << (8 * k);
     return v;
 }
@@ -29,39 +29,27 @@ static uint8_t *put_double(uint8_t *p, double x)
 {
     uint64_t v;
     memcpy(&v, &x, sizeof v);
-    return put_u64(p, v);
+    return put_le(p, v, 8);
 }
 
 static double get_double(const uint8_t *p)
 {
-    const uint64_t v = get_u64(p);
+    const uint64_t v = get_le(p, 8);
     double x;
     memcpy(&x, &v, sizeof x);
     return x;
-}
-
-static uint8_t *put_u32(uint8_t *p, uint32_t v)
-{
-    for (int k = 0; k < 4; k++)
-        p[k] = (uint8_t)(v >> (8 * k));
-    return p + 4;
-}
-
-static uint32_t get_u32(const uint8_t *p)
-{
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
 
 static uint8_t *put_float(uint8_t *p, float x)
 {
     uint32_t v;
     memcpy(&v, &x, sizeof v);
-    return put_u32(p, v);
+    return put_le(p, v, 4);
 }
 
 static float get_float(const uint8_t *p)
 {
-    const uint32_t v = get_u32(p);
+    const uint32_t v = (uint32_t)get_le(p, 4);
     float x;
     memcpy(&x, &v, sizeof x);
     return x;

@@ -471,6 +471,19 @@ static void test_bad_input(void)
     ERR(ARGS("hil", "--protocol", "betaflight", "--seed", "x"), "--seed: 'x'");
     ERR(ARGS("hil", "--protocol", "betaflight", "--preset", "nope"), "'nope'");
     ERR(ARGS("hil", "--protocol", "betaflight", "--rc", p_rc_bad), ":3:", "channel 3");
+    static const struct { const char *text, *want; } bad_rc[] = {
+        { "0 1500 1500 1000\n", "3 channels; give at least" },
+        { "1 1500 1500 1000 1500\n0.5 1500 1500 1000 1500\n", "is not after the previous" },
+        { "0 1500 x 1000 1500\n", "'x' is not a finite number" },
+        { "-1 1500 1500 1000 1500\n", "is negative" },
+        { "0 1500 1500 1000 1500.5\n", "channel 4" },
+        { "# nothing\n", "no RC lines" },
+        { "0 1500 1500 1000 1500 1 2 3 4 5 6 7 8 9 10 11 12 13\n", "channel 5" },
+    };
+    for (size_t i = 0; i < sizeof bad_rc / sizeof bad_rc[0]; i++) {
+        QS_CHECK(write_str(p_rc_bad, bad_rc[i].text));
+        ERR(ARGS("hil", "--protocol", "betaflight", "--rc", p_rc_bad), bad_rc[i].want);
+    }
     ERR(ARGS("hil", "--protocol", "betaflight", "--rc", "no-such.rc"), "no-such.rc");
     ERR(ARGS("hil", "--protocol", "betaflight", "--bogus"), "--bogus");
 }
