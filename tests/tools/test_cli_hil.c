@@ -243,10 +243,11 @@ static void test_rest_and_timing(void)
     QS_CHECK(fabs(pl.t_last - pl.t_first - 1.0) < 0.05);
     QS_CHECK(fabs(pl.last.timestamp_s - pl.first.timestamp_s - 1.0) < 0.05);
     /* quad-5inch at rest on the ground: Betaflight's level, still vehicle. */
+    const double tol = scalar_float ? 1e-5 : 1e-9; /* float: g's rounding in the rest */
     for (int i = 0; i < 3; i++) {
-        QS_CHECK_NEAR(pl.first.accel_m_s2[i], i == 2 ? -G0 : 0.0, 1e-6);
-        QS_CHECK_NEAR(pl.last.accel_m_s2[i], i == 2 ? -G0 : 0.0, 1e-6);
-        QS_CHECK_NEAR(pl.last.gyro_rad_s[i], 0.0, 1e-9);
+        QS_CHECK_NEAR(pl.first.accel_m_s2[i], i == 2 ? -G0 : 0.0, tol);
+        QS_CHECK_NEAR(pl.last.accel_m_s2[i], i == 2 ? -G0 : 0.0, tol);
+        QS_CHECK_NEAR(pl.last.gyro_rad_s[i], 0.0, tol);
     }
     QS_CHECK(pl.first.position[0] == 8.545594 && pl.first.position[1] == 47.397742);
     QS_CHECK(pl.first.quat[0] == 1.0);
@@ -500,6 +501,7 @@ int main(int argc, char **argv)
         QS_FAIL("setup of the scratch directory");
         return qs_test_finish("test_cli_hil");
     }
+    probe_scalar();
     snprintf(p_rc, sizeof p_rc, "%s/fly.rc", scratch);
     snprintf(p_rc_bad, sizeof p_rc_bad, "%s/bad.rc", scratch);
     snprintf(p_log, sizeof p_log, "%s/hil.csv", scratch);
