@@ -221,10 +221,22 @@ static int fly(const char *const *args, uint16_t base, pulse_fn pulse, bool bad,
     return status;
 }
 
+/* The stats line of stderr (a note may come before it), or NULL. */
+static const char *stats_line(const char *err)
+{
+    const char *p = err != NULL ? strstr(err, " steps, ") : NULL;
+    if (p == NULL)
+        return NULL;
+    while (p > err && p[-1] != '\n')
+        p--;
+    return p;
+}
+
 /* A number after key in the stats line, or -1. */
 static double stat_of(const char *err, const char *key)
 {
-    const char *p = err != NULL ? strstr(err, key) : NULL;
+    const char *line = stats_line(err);
+    const char *p = line != NULL ? strstr(line, key) : NULL;
     return p != NULL ? strtod(p + strlen(key), NULL) : -1.0;
 }
 
@@ -253,7 +265,8 @@ static void test_rest_and_timing(void)
     QS_CHECK(pl.first.quat[0] == 1.0);
     QS_CHECK(stat_of(err, "packets in ") == 1000); /* one answer per fdm but the last */
     QS_CHECK(stat_of(err, " malformed ") == 0);
-    QS_CHECK(err != NULL && strstr(err, "quadsim hil: 1000 steps, ") == err);
+    /* The stats line (after a note, where SCHED_FIFO or mlockall is refused). */
+    QS_CHECK(err != NULL && strstr(err, "quadsim hil: 1000 steps, ") != NULL);
     free(err);
 }
 
