@@ -47,7 +47,7 @@ static const char help[] =
     "in/out/malformed/dropped. Exit status: 0 ok, 1 I/O failure, 2 bad input, 3 diverged.\n";
 
 #define CMD "hil"
-#define RC_RATE_HZ 50.0
+#define RC_RATE_HZ 50u
 
 typedef struct hil_args {
     const char *protocol, *preset, *params, *frame, *esc, *rate, *duration, *rc, *log, *bind,
@@ -245,8 +245,8 @@ int cmd_hil(int argc, char **argv)
     if (note[0] != '\0')
         fprintf(stderr, "quadsim hil: %s\n", note);
 
-    const uint64_t rc_every = (uint64_t)((double)rate_hz / RC_RATE_HZ + 0.5) > 0
-                                  ? (uint64_t)((double)rate_hz / RC_RATE_HZ + 0.5) : 1;
+    /* Steps between RC frames: 50 Hz, or every step below it. */
+    const uint64_t rc_every = rate_hz > RC_RATE_HZ ? rate_hz / RC_RATE_HZ : 1;
     bool diverged = false;
     (void)hil_publish(&r, &v); /* step 0: Betaflight hears the vehicle at rest */
     while (!stop_requested && !diverged && (nsteps == 0 || v.steps < nsteps)) {
