@@ -3,6 +3,8 @@ add_executable(quadsim
   quadsim/cli.c
   quadsim/cmd_run.c
   quadsim/cmd_hil.c
+  quadsim/cmd_hil_ardupilot.c
+  quadsim/cmd_hil_px4.c
   quadsim/hold.c
   quadsim/cmd_params.c
   quadsim/cmd_bench.c

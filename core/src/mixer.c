@@ -8,6 +8,7 @@ const char *const qs_frame_names[QS_FRAME_COUNT] = {
     "paper",
     "betaflight-quadx",
     "px4-quadx",
+    "ardupilot-quadx",
 };
 
 qs_err qs_frame_by_name(const char *name, qs_frame_id *out)
@@ -32,6 +33,8 @@ static const corner layouts[QS_FRAME_COUNT][QS_ROTOR_COUNT] = {
     /* Betaflight mixerQuadX order REAR_R, FRONT_R, REAR_L, FRONT_L; default spin cw, ccw, ccw, cw */
     { { -1, -1, -1 }, { +1, -1, +1 }, { -1, +1, +1 }, { +1, +1, -1 } },
     /* PX4 quad_x: front_right ccw, rear_left ccw, front_left cw, rear_right cw */
+    { { +1, -1, +1 }, { -1, +1, +1 }, { +1, +1, -1 }, { -1, -1, -1 } },
+    /* ArduPilot QUAD X (AP_MotorsMatrix.cpp, 6a8c9b91f2): the same corners and spins */
     { { +1, -1, +1 }, { -1, +1, +1 }, { +1, +1, -1 }, { -1, -1, -1 } },
 };
 

@@ -73,6 +73,9 @@ static void test_stack_numbering(void)
     check_layout(QS_FRAME_PAPER, paper, "paper");
     check_layout(QS_FRAME_BETAFLIGHT_QUADX, bf, "betaflight-quadx");
     check_layout(QS_FRAME_PX4_QUADX, px4, "px4-quadx");
+    /* ArduPilot QUAD X (AP_MotorsMatrix): 1 at +45 deg ccw, 2 at -135 ccw, 3 at -45 cw,
+       4 at +135 cw (angles clockwise from the nose): the PX4 numbering again. */
+    check_layout(QS_FRAME_ARDUPILOT_QUADX, px4, "ardupilot-quadx");
     qs_frame_id id;
     QS_CHECK_INT(qs_frame_by_name("quadx", &id), QS_ERR_UNKNOWN_NAME);
 }
@@ -81,7 +84,7 @@ static void test_stack_numbering(void)
    +roll (left side up), -pitch (nose down) and, for a cw motor, +yaw reaction. */
 static void test_same_physics(void)
 {
-    const int front_left[QS_FRAME_COUNT] = { 0, 3, 2 };
+    const int front_left[QS_FRAME_COUNT] = { 0, 3, 2, 2 };
     for (int id = 0; id < QS_FRAME_COUNT; id++) {
         qs_frame f;
         qs_mixer m;

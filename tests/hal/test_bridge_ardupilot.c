@@ -45,6 +45,12 @@ static void test_servo(void)
     QS_CHECK_INT(hal_ap_servo_decode(b, 1, &s), QS_ERR_ARG);
     b[0] = 0x1b;
     QS_CHECK_INT(hal_ap_servo_decode(b, 40, &s), QS_ERR_ARG);
+    /* A frame rate of 0 Hz has no step. */
+    b[0] = 0x1a;
+    b[2] = b[3] = 0;
+    QS_CHECK_INT(hal_ap_servo_decode(b, 40, &s), QS_ERR_ARG);
+    b[2] = 0xb0;
+    b[3] = 0x04;
     QS_CHECK(memcmp(&keep, &s, sizeof s) == 0);
     /* 29569 = 0x7381 with 32 channels: 72 bytes. */
     b[0] = 0x81;
@@ -124,6 +130,18 @@ static void test_json(void)
     st.current_a = 12.25;
     QS_CHECK(hal_ap_json_encode(&st, line, sizeof line) > 0);
     QS_CHECK(strstr(line, ",\"battery\":{\"voltage\":16.5,\"current\":12.25}}\n") != NULL);
+    /* The optional rangefinder and airspeed after the quaternion, before the pack. */
+    st.rangefinder = st.airspeed = true;
+    st.rng_1_m = 0.125;
+    st.airspeed_m_s = 3.5;
+    QS_CHECK(hal_ap_json_encode(&st, line, sizeof line) > 0);
+    QS_CHECK(strstr(line, "\"quaternion\":[1,0,0,0],\"rng_1\":0.125,\"airspeed\":3.5,"
+                          "\"battery\":{") != NULL);
+    st.rng_1_m = NAN;
+    QS_CHECK_INT(hal_ap_json_encode(&st, line, sizeof line), 0);
+    st.rng_1_m = -1.2345678901234567e-300;
+    st.airspeed_m_s = -1.2345678901234567e-300;
+    st.voltage_v = st.current_a = -1.2345678901234567e-300;
     /* The largest values it can meet fit the line. */
     for (int i = 0; i < 3; i++)
         st.gyro_rad_s[i] = st.accel_m_s2[i] = st.velocity_m_s[i] = st.position_m[i] = -1.2345678901234567e-300;
@@ -138,11 +156,51 @@ static void test_json(void)
     st.current_a = INFINITY;
     QS_CHECK_INT(hal_ap_json_encode(&st, line, sizeof line), 0);
     st.current_a = 0;
+    st.airspeed_m_s = -INFINITY;
+    QS_CHECK_INT(hal_ap_json_encode(&st, line, sizeof line), 0);
+    st.current_a = 0;
     QS_CHECK_INT(hal_ap_json_encode(&st, line, 100), 0);
+}
+
+static hal_ap_frame_kind take(hal_ap_session *s, uint32_t count, uint16_t rate, bool *changed)
+{
+    hal_ap_servo p;
+    memset(&p, 0, sizeof p);
+    p.frame_count = count;
+    p.frame_rate_hz = rate;
+    return hal_ap_session_take(s, &p, changed);
+}
+
+/* Frame counts as ArduPilot sends them: from 0, +1 per step, the same again after ~1.1 s of
+   silence, back to 0 when it restarts; a rate change is seen and counted. */
+static void test_session(void)
+{
+    hal_ap_session s;
+    bool ch;
+    hal_ap_session_init(&s);
+    QS_CHECK_INT(take(&s, 5, 1200, &ch), HAL_AP_FRAME_NEW); /* any first count */
+    QS_CHECK(!ch);
+    QS_CHECK_INT(take(&s, 6, 1200, &ch), HAL_AP_FRAME_NEW);
+    QS_CHECK_INT(take(&s, 6, 1200, &ch), HAL_AP_FRAME_REPEAT);
+    QS_CHECK_INT(take(&s, 6, 1200, &ch), HAL_AP_FRAME_REPEAT);
+    QS_CHECK_INT(take(&s, 10, 1200, &ch), HAL_AP_FRAME_GAP); /* 7, 8, 9 lost */
+    QS_CHECK_INT(take(&s, 11, 400, &ch), HAL_AP_FRAME_NEW);
+    QS_CHECK(ch);
+    QS_CHECK_INT(take(&s, 12, 400, &ch), HAL_AP_FRAME_NEW);
+    QS_CHECK(!ch);
+    QS_CHECK_INT(take(&s, 0, 1200, &ch), HAL_AP_FRAME_RESTART);
+    QS_CHECK(!ch); /* a restart takes its own rate */
+    QS_CHECK_INT(take(&s, 1, 1200, &ch), HAL_AP_FRAME_NEW);
+    QS_CHECK(s.frames == 9 && s.repeats == 2 && s.gaps == 1 && s.frames_missed == 3);
+    QS_CHECK(s.restarts == 1 && s.rate_changes == 1);
+    /* The count's full range: UINT32_MAX follows UINT32_MAX - 1 without a gap. */
+    QS_CHECK_INT(take(&s, UINT32_MAX - 1, 1200, &ch), HAL_AP_FRAME_GAP);
+    QS_CHECK_INT(take(&s, UINT32_MAX, 1200, &ch), HAL_AP_FRAME_NEW);
 }
 
 int main(void)
 {
+    test_session();
     test_servo();
     test_frames();
     test_json();

@@ -423,7 +423,9 @@ int cli_frame(const char *cmd, const char *name, const qs_params *p, qs_frame *o
         return qs_frame_from_params(p, out) == QS_OK ? 0 : cli_fail(cmd, "no rotor table");
     qs_frame_id id;
     if (qs_frame_by_name(name, &id) != QS_OK)
-        return cli_fail(cmd, "unknown frame '%s' (known: paper, betaflight-quadx, px4-quadx)", name);
+        return cli_fail(cmd, "unknown frame '%s' (known: paper, betaflight-quadx, px4-quadx, "
+                             "ardupilot-quadx)",
+                        name);
     if (qs_frame_preset(id, p, out) != QS_OK)
         return cli_fail(cmd, "--frame %s renumbers the rotors by quadrant, and the parameter set's "
                              "rotor table has not one rotor in each",

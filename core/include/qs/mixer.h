@@ -48,6 +48,8 @@ typedef enum qs_frame_id {
     QS_FRAME_PAPER = 0,           /* 1 FL ccw, 2 RL cw, 3 RR ccw, 4 FR cw (paper eq. 4) */
     QS_FRAME_BETAFLIGHT_QUADX,    /* 1 RR cw, 2 FR ccw, 3 RL ccw, 4 FL cw (props-in default) */
     QS_FRAME_PX4_QUADX,           /* 1 FR ccw, 2 RL ccw, 3 FL cw, 4 RR cw */
+    QS_FRAME_ARDUPILOT_QUADX,     /* the same: AP_MotorsMatrix QUAD X (motor 1 at 45 deg ccw,
+                                     2 at -135 ccw, 3 at -45 cw, 4 at 135 cw) */
     QS_FRAME_COUNT
 } qs_frame_id;
 

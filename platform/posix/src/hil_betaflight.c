@@ -83,7 +83,7 @@ bool posix_bf_input(posix_bf *b, unsigned ch, hal_input *out)
     return true;
 }
 
-static void send(posix_bf *b, uint16_t port, const uint8_t *buf, size_t n)
+static void send_packet(posix_bf *b, uint16_t port, const uint8_t *buf, size_t n)
 {
     if (posix_udp_send(&b->tx, b->peer, port, buf, n) == 0)
         b->count.out++;
@@ -94,13 +94,13 @@ static void send(posix_bf *b, uint16_t port, const uint8_t *buf, size_t n)
 void posix_bf_send_fdm(posix_bf *b, const hal_bf_fdm *f)
 {
     uint8_t buf[HAL_BF_FDM_BYTES];
-    send(b, (uint16_t)(b->base + 2), buf, hal_bf_fdm_encode(f, buf));
+    send_packet(b, (uint16_t)(b->base + 2), buf, hal_bf_fdm_encode(f, buf));
 }
 
 void posix_bf_send_rc(posix_bf *b, double timestamp_s, const uint16_t ch[HAL_BF_RC_CHANNELS])
 {
     uint8_t buf[HAL_BF_RC_BYTES];
-    send(b, (uint16_t)(b->base + 3), buf, hal_bf_rc_encode(timestamp_s, ch, buf));
+    send_packet(b, (uint16_t)(b->base + 3), buf, hal_bf_rc_encode(timestamp_s, ch, buf));
 }
 
 bool posix_bf_wait(posix_bf *b, int timeout_ms)

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <string.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -49,6 +50,30 @@ ssize_t posix_udp_recv(posix_udp *u, void *buf, size_t cap)
     return n < 0 ? -1 : n;
 }
 
+ssize_t posix_udp_recv_from(posix_udp *u, void *buf, size_t cap, posix_udp_peer *from)
+{
+    if (u->fd < 0)
+        return -1;
+    socklen_t len = sizeof from->sa;
+    const ssize_t n =
+        recvfrom(u->fd, buf, cap, MSG_TRUNC, (struct sockaddr *)&from->sa, &len);
+    return n < 0 ? -1 : n;
+}
+
+int posix_udp_send_to(posix_udp *u, const posix_udp_peer *to, const void *buf, size_t n)
+{
+    if (u->fd < 0)
+        return -1;
+    const ssize_t w = sendto(u->fd, buf, n, 0, (const struct sockaddr *)&to->sa, sizeof to->sa);
+    return w == (ssize_t)n ? 0 : -1;
+}
+
+int posix_udp_wait(posix_udp *u, int timeout_ms)
+{
+    struct pollfd p = { .fd = u->fd, .events = POLLIN };
+    return u->fd >= 0 && poll(&p, 1, timeout_ms) > 0;
+}
+
 int posix_udp_send(posix_udp *u, const char *addr, uint16_t port, const void *buf, size_t n)
 {
     struct sockaddr_in sa;
@@ -72,6 +97,12 @@ void posix_udp_close(posix_udp *u)
     if (u->fd >= 0)
         (void)close(u->fd);
     u->fd = -1;
+}
+
+int posix_udp_is_ipv4(const char *addr)
+{
+    struct sockaddr_in sa;
+    return to_sockaddr(addr, 0, &sa) == 0;
 }
 
 int posix_udp_is_loopback(const char *addr)
