@@ -173,11 +173,15 @@ int hil_run_ardupilot(const hil_setup *su)
     r.pf = (hal_platform){ .context = &r, .micros = ap_micros, .read_input = ap_read_input,
                            .publish = ap_publish };
     hal_ap_session_init(&r.session);
+    /* The start checked now, at ArduPilot's default 1200 Hz, not at its first packet. */
+    int rc = hil_vehicle_start(su, 1.0 / 1200.0, &r.v, &r.sensors);
+    if (rc != 0)
+        return rc;
     char msg[POSIX_MSG_MAX];
     if (posix_ap_open(&r.net, su->addr, su->port, msg) != 0)
         return cli_fail(HIL_CMD, "%s", msg);
     posix_out out;
-    int rc = hil_log_open(su, &out, &r.log);
+    rc = hil_log_open(su, &out, &r.log);
     if (rc != 0) {
         posix_ap_close(&r.net);
         return rc;
