@@ -4,26 +4,22 @@
 #include <stdio.h>
 #include <string.h>
 
-static uint16_t get_u16(const uint8_t *p)
-{
-    return (uint16_t)(p[0] | p[1] << 8);
-}
+#include "le_bytes.h"
 
 qs_err hal_ap_servo_decode(const uint8_t *buf, size_t len, hal_ap_servo *out)
 {
     if (buf == NULL || out == NULL || len < 2)
         return QS_ERR_ARG;
-    const uint16_t magic = get_u16(buf);
+    const uint16_t magic = le_get_u16(buf);
     const int channels = magic == HAL_AP_MAGIC_16 ? 16 : magic == HAL_AP_MAGIC_32 ? 32 : 0;
     if (channels == 0 || len != (size_t)(8 + 2 * channels))
         return QS_ERR_ARG;
-    out->frame_rate_hz = get_u16(&buf[2]);
-    out->frame_count = (uint32_t)buf[4] | (uint32_t)buf[5] << 8 | (uint32_t)buf[6] << 16 |
-                       (uint32_t)buf[7] << 24;
+    out->frame_rate_hz = le_get_u16(&buf[2]);
+    out->frame_count = le_get_u32(&buf[4]);
     out->channels = (uint8_t)channels;
     memset(out->pwm_us, 0, sizeof out->pwm_us);
     for (int i = 0; i < channels; i++)
-        out->pwm_us[i] = get_u16(&buf[8 + 2 * i]);
+        out->pwm_us[i] = le_get_u16(&buf[8 + 2 * i]);
     return QS_OK;
 }
 
@@ -31,17 +27,11 @@ size_t hal_ap_servo_encode(const hal_ap_servo *s, uint8_t out[HAL_AP_SERVO32_BYT
 {
     const int channels = s->channels == 32 ? 32 : 16;
     const uint16_t magic = channels == 32 ? HAL_AP_MAGIC_32 : HAL_AP_MAGIC_16;
-    const uint16_t head[2] = { magic, s->frame_rate_hz };
-    for (int i = 0; i < 2; i++) {
-        out[2 * i] = (uint8_t)(head[i] & 0xffu);
-        out[2 * i + 1] = (uint8_t)(head[i] >> 8);
-    }
-    for (int k = 0; k < 4; k++)
-        out[4 + k] = (uint8_t)(s->frame_count >> (8 * k));
-    for (int i = 0; i < channels; i++) {
-        out[8 + 2 * i] = (uint8_t)(s->pwm_us[i] & 0xffu);
-        out[9 + 2 * i] = (uint8_t)(s->pwm_us[i] >> 8);
-    }
+    uint8_t *p = le_put_u16(out, magic);
+    p = le_put_u16(p, s->frame_rate_hz);
+    p = le_put_u32(p, s->frame_count);
+    for (int i = 0; i < channels; i++)
+        p = le_put_u16(p, s->pwm_us[i]);
     return (size_t)(8 + 2 * channels);
 }
 

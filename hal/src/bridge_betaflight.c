@@ -5,55 +5,11 @@
 
 #include "qs/scalar.h"
 
+#include "le_bytes.h"
+
 /* WGS84's equatorial radius: the local tangent plane's scale (metres to degrees). */
 #define EARTH_R_M 6378137.0
 #define PI 3.14159265358979323846
-
-/* Little-endian stores and loads of n bytes, whatever the host's byte order. */
-static uint8_t *put_le(uint8_t *p, uint64_t v, int n)
-{
-    for (int k = 0; k < n; k++)
-        p[k] = (uint8_t)(v >> (8 * k));
-    return p + n;
-}
-
-static uint64_t get_le(const uint8_t *p, int n)
-{
-    uint64_t v = 0;
-    for (int k = 0; k < n; k++)
-        v |= (uint64_t)p[k] << (8 * k);
-    return v;
-}
-
-static uint8_t *put_double(uint8_t *p, double x)
-{
-    uint64_t v;
-    memcpy(&v, &x, sizeof v);
-    return put_le(p, v, 8);
-}
-
-static double get_double(const uint8_t *p)
-{
-    const uint64_t v = get_le(p, 8);
-    double x;
-    memcpy(&x, &v, sizeof x);
-    return x;
-}
-
-static uint8_t *put_float(uint8_t *p, float x)
-{
-    uint32_t v;
-    memcpy(&v, &x, sizeof v);
-    return put_le(p, v, 4);
-}
-
-static float get_float(const uint8_t *p)
-{
-    const uint32_t v = (uint32_t)get_le(p, 4);
-    float x;
-    memcpy(&x, &v, sizeof x);
-    return x;
-}
 
 qs_err hal_bf_home_init(hal_bf_home *h, double lat_deg, double lon_deg, double alt_m)
 {
@@ -98,18 +54,18 @@ void hal_bf_fdm_from_sample(const qs_sensor_sample *s, const qs_scalar quat_b2w[
 
 size_t hal_bf_fdm_encode(const hal_bf_fdm *f, uint8_t out[HAL_BF_FDM_BYTES])
 {
-    uint8_t *p = put_double(out, f->timestamp_s);
+    uint8_t *p = le_put_double(out, f->timestamp_s);
     for (int i = 0; i < 3; i++)
-        p = put_double(p, f->gyro_rad_s[i]);
+        p = le_put_double(p, f->gyro_rad_s[i]);
     for (int i = 0; i < 3; i++)
-        p = put_double(p, f->accel_m_s2[i]);
+        p = le_put_double(p, f->accel_m_s2[i]);
     for (int i = 0; i < 4; i++)
-        p = put_double(p, f->quat[i]);
+        p = le_put_double(p, f->quat[i]);
     for (int i = 0; i < 3; i++)
-        p = put_double(p, f->velocity_m_s[i]);
+        p = le_put_double(p, f->velocity_m_s[i]);
     for (int i = 0; i < 3; i++)
-        p = put_double(p, f->position[i]);
-    (void)put_double(p, f->pressure_pa);
+        p = le_put_double(p, f->position[i]);
+    (void)le_put_double(p, f->pressure_pa);
     return HAL_BF_FDM_BYTES;
 }
 
@@ -118,26 +74,24 @@ qs_err hal_bf_fdm_decode(const uint8_t *buf, size_t len, hal_bf_fdm *out)
     if (buf == NULL || out == NULL || len != HAL_BF_FDM_BYTES)
         return QS_ERR_ARG;
     const uint8_t *p = buf;
-    out->timestamp_s = get_double(p);
+    out->timestamp_s = le_get_double(p);
     p += 8;
     double *const fields[] = { out->gyro_rad_s, out->accel_m_s2, out->quat, out->velocity_m_s,
                                out->position };
     const int counts[] = { 3, 3, 4, 3, 3 };
     for (int f = 0; f < 5; f++)
         for (int i = 0; i < counts[f]; i++, p += 8)
-            fields[f][i] = get_double(p);
-    out->pressure_pa = get_double(p);
+            fields[f][i] = le_get_double(p);
+    out->pressure_pa = le_get_double(p);
     return QS_OK;
 }
 
 size_t hal_bf_rc_encode(double timestamp_s, const uint16_t channels[HAL_BF_RC_CHANNELS],
                         uint8_t out[HAL_BF_RC_BYTES])
 {
-    uint8_t *p = put_double(out, timestamp_s);
-    for (int i = 0; i < HAL_BF_RC_CHANNELS; i++) {
-        *p++ = (uint8_t)(channels[i] & 0xffu);
-        *p++ = (uint8_t)(channels[i] >> 8);
-    }
+    uint8_t *p = le_put_double(out, timestamp_s);
+    for (int i = 0; i < HAL_BF_RC_CHANNELS; i++)
+        p = le_put_u16(p, channels[i]);
     return HAL_BF_RC_BYTES;
 }
 
@@ -146,9 +100,9 @@ qs_err hal_bf_rc_decode(const uint8_t *buf, size_t len, double *timestamp_s,
 {
     if (buf == NULL || len != HAL_BF_RC_BYTES)
         return QS_ERR_ARG;
-    *timestamp_s = get_double(buf);
+    *timestamp_s = le_get_double(buf);
     for (int i = 0; i < HAL_BF_RC_CHANNELS; i++)
-        channels[i] = (uint16_t)(buf[8 + 2 * i] | buf[9 + 2 * i] << 8);
+        channels[i] = le_get_u16(&buf[8 + 2 * i]);
     return QS_OK;
 }
 
@@ -157,12 +111,12 @@ qs_err hal_bf_servo_raw_decode(const uint8_t *buf, size_t len, uint16_t *motor_c
 {
     if (buf == NULL || len != HAL_BF_SERVO_RAW_BYTES)
         return QS_ERR_ARG;
-    const uint16_t n = (uint16_t)(buf[0] | buf[1] << 8);
+    const uint16_t n = le_get_u16(buf);
     if (n > HAL_BF_PWM_CHANNELS)
         return QS_ERR_ARG;
     float v[HAL_BF_PWM_CHANNELS];
     for (int i = 0; i < HAL_BF_PWM_CHANNELS; i++) {
-        v[i] = get_float(&buf[4 + 4 * i]);
+        v[i] = le_get_float(&buf[4 + 4 * i]);
         if (!isfinite(v[i]))
             return QS_ERR_ARG;
     }
@@ -174,12 +128,11 @@ qs_err hal_bf_servo_raw_decode(const uint8_t *buf, size_t len, uint16_t *motor_c
 size_t hal_bf_servo_raw_encode(uint16_t motor_count, const float pwm_us[HAL_BF_PWM_CHANNELS],
                                uint8_t out[HAL_BF_SERVO_RAW_BYTES])
 {
-    out[0] = (uint8_t)(motor_count & 0xffu);
-    out[1] = (uint8_t)(motor_count >> 8);
-    out[2] = out[3] = 0;
-    uint8_t *p = &out[4];
+    uint8_t *p = le_put_u16(out, motor_count);
+    *p++ = 0;
+    *p++ = 0;
     for (int i = 0; i < HAL_BF_PWM_CHANNELS; i++)
-        p = put_float(p, pwm_us[i]);
+        p = le_put_float(p, pwm_us[i]);
     return HAL_BF_SERVO_RAW_BYTES;
 }
 
@@ -189,7 +142,7 @@ qs_err hal_bf_servo_decode(const uint8_t *buf, size_t len, float speed[4])
         return QS_ERR_ARG;
     float v[4];
     for (int i = 0; i < 4; i++) {
-        v[i] = get_float(&buf[4 * i]);
+        v[i] = le_get_float(&buf[4 * i]);
         if (!isfinite(v[i]))
             return QS_ERR_ARG;
     }
@@ -201,6 +154,6 @@ size_t hal_bf_servo_encode(const float speed[4], uint8_t out[HAL_BF_SERVO_BYTES]
 {
     uint8_t *p = out;
     for (int i = 0; i < 4; i++)
-        p = put_float(p, speed[i]);
+        p = le_put_float(p, speed[i]);
     return HAL_BF_SERVO_BYTES;
 }
