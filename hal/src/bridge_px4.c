@@ -613,9 +613,10 @@ qs_err hal_px4_hil_gps_from(const qs_sensor_sample *s, double lat_deg, double lo
         m.cog_cdeg = UINT16_MAX;
     } else {
         /* atan2 is libm's (its last bits may differ between C libraries; the cdeg hide it). */
-        double cog = round(atan2(ve, vn) * (18000.0 / PI));
+        double cog = atan2(ve, vn) * (18000.0 / PI);
         if (cog < 0)
             cog += 36000.0;
+        cog = round(cog); /* just west of north rounds up to 36000, which is 0 */
         m.cog_cdeg = (uint16_t)(cog >= 36000.0 ? 0.0 : cog);
     }
     m.time_usec = time_usec;

@@ -150,6 +150,9 @@ typedef struct hal_px4_frame {
  *   v1_frames      MAVLink 1 frames (0xFE, len, seq, sysid, compid, msgid, payload, crc):
  *                  skipped whole by their len, unchecked.
  * A frame cut off at the end of the input stays buffered until the rest arrives.
+ * The one trust it extends: a MAVLink 1 or unknown-id header's len, which nothing can
+ * check. A false start byte in garbage can therefore hide up to 280 bytes behind it (a
+ * stream from PX4 over TCP has no garbage; the noise tests show the effect).
  */
 typedef struct hal_px4_parser {
     uint64_t frames_ok, bad_crc, unknown_id, wrong_length, bad_flags, skipped_bytes;
