@@ -38,6 +38,7 @@ qs_add_test(test_fault hal/test_fault.c qs_hal)
 qs_add_test(test_scenario hal/test_scenario.c qs_hal)
 qs_add_test(test_bridge_betaflight hal/test_bridge_betaflight.c qs_hal)
 qs_add_test(test_bridge_ardupilot hal/test_bridge_ardupilot.c qs_hal)
+qs_add_test(test_bridge_px4 hal/test_bridge_px4.c qs_hal)
 # platform/posix/
 qs_add_test(test_param_file platform/posix/test_param_file.c qs_posix)
 qs_add_test(test_script_file platform/posix/test_script_file.c qs_posix)
