@@ -12,7 +12,7 @@ qs_err hal_ap_servo_decode(const uint8_t *buf, size_t len, hal_ap_servo *out)
         return QS_ERR_ARG;
     const uint16_t magic = le_get_u16(buf);
     const int channels = magic == HAL_AP_MAGIC_16 ? 16 : magic == HAL_AP_MAGIC_32 ? 32 : 0;
-    if (channels == 0 || len != (size_t)(8 + 2 * channels) || get_u16(&buf[2]) == 0)
+    if (channels == 0 || len != (size_t)(8 + 2 * channels) || le_get_u16(&buf[2]) == 0)
         return QS_ERR_ARG;
     out->frame_rate_hz = le_get_u16(&buf[2]);
     out->frame_count = le_get_u32(&buf[4]);
