@@ -9,7 +9,8 @@ add_library(qs_posix STATIC
   src/udp.c
   src/rt_clock.c
   src/hil_betaflight.c
-  src/hil_ardupilot.c)
+  src/hil_ardupilot.c
+  src/stream.c)
 target_include_directories(qs_posix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(qs_posix PUBLIC qs_hal qs_core PRIVATE qs_flags)
 # POSIX/XSI functions (mkstemp, lstat, realpath) under -std=c11.

@@ -51,7 +51,7 @@ static const char help_options[] =
     "                        px4-quadx (each protocol takes its own, the default)\n"
     "  --esc PROTOCOL        how pulse widths are decoded (default pwm, 1000-2000 us)\n"
     "  --rate HZ             betaflight: physics and packet rate, 1..8000 (default 1000);\n"
-    "                        px4: physics rate, a multiple of 250 up to 8000 (default 1000)\n"
+    "                        px4: physics rate, 250..8000 dividing 4 ms (default 1000)\n"
     "  --duration S          simulated time, then a clean exit (default: until SIGINT/SIGTERM)\n"
     "  --rc FILE             betaflight: RC script sent at 50 Hz: lines 'TIME CH1 ... CHn'\n"
     "                        (us, roll pitch throttle yaw AUX1 ...), each holding until the next\n"
@@ -394,9 +394,10 @@ int cmd_hil(int argc, char **argv)
                             su.rate_hz);
     }
     if (px4 && a.rate != NULL &&
-        (cli_parse_u64(a.rate, 250, 8000, &su.rate_hz) != 0 || su.rate_hz % 250 != 0))
-        return cli_fail(CMD, "--rate: '%s' is not a multiple of 250 Hz in 250..8000 (PX4 "
-                             "exchanges every 4 ms)",
+        (cli_parse_u64(a.rate, 250, 8000, &su.rate_hz) != 0 || su.rate_hz % 250 != 0 ||
+         1000000 % su.rate_hz != 0))
+        return cli_fail(CMD, "--rate: '%s' is not one of 250, 500, 1000, 1250, 2000, 2500, "
+                             "4000, 5000, 8000 Hz (PX4 exchanges every 4 ms, in whole us)",
                         a.rate);
     if (a.duration != NULL) {
         if (cli_parse_double(a.duration, &su.duration_s) != 0 || !(su.duration_s > 0) ||
