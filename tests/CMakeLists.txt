@@ -54,10 +54,12 @@ qs_add_test(test_cli_lin tools/test_cli_lin.c qs_posix)
 qs_add_test(test_cli_hardening tools/test_cli_hardening.c qs_posix)
 qs_add_test(test_cli_hil tools/test_cli_hil.c qs_posix)
 qs_add_test(test_cli_hil_ardupilot tools/test_cli_hil_ardupilot.c qs_posix)
+qs_add_test(test_cli_hil_px4 tools/test_cli_hil_px4.c qs_posix)
 # Real time and loopback ports of its own (19101..19144): alone, so that its timing is the
 # machine's and not the other tests'.
-# test_cli_hil_ardupilot: ports 19201..19215, a failsafe timed on the wall clock.
-set_tests_properties(test_cli_hil test_cli_hil_ardupilot PROPERTIES RUN_SERIAL TRUE
+# test_cli_hil_ardupilot (ports 19201..19215), test_cli_hil_px4 (19301..19317, a pty): a
+# failsafe timed on the wall clock, HITL in real time.
+set_tests_properties(test_cli_hil test_cli_hil_ardupilot test_cli_hil_px4 PROPERTIES RUN_SERIAL TRUE
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
 set_tests_properties(test_cli test_run_accuracy test_cli_rigid test_cli_lin test_cli_hardening PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)

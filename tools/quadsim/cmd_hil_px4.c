@@ -19,7 +19,8 @@
  *
  * PX4 marks a sensor stale after 100 identical readings, so the noise is on: a parameter
  * set without noise gets the defaults below (seeded by --seed), and one without a
- * magnetic field the field PX4's own world magnetic model gives at the default home.
+ * magnetic field of its own (none, or the presets' generic one) the field PX4's own world
+ * magnetic model gives at the default home.
  */
 #include <inttypes.h>
 #include <math.h>
@@ -185,7 +186,8 @@ static void send_state(px4_run *r)
     else
         r->count.dropped++;
     double lat, lon, alt_gps;
-    if (r->exchanges % GPS_EVERY == 0) {
+    const uint64_t k = r->exchanges - 1; /* the first exchange sends everything */
+    if (k % GPS_EVERY == 0) {
         /* world x north, y west: east = -y */
         hal_geo_from_local(&r->home, (double)s.gps_pos_m[0], -(double)s.gps_pos_m[1],
                            (double)s.gps_pos_m[2], &lat, &lon, &alt_gps);
@@ -198,7 +200,7 @@ static void send_state(px4_run *r)
         else
             r->count.dropped++;
     }
-    if (r->exchanges % TRUTH_EVERY == 0) {
+    if (k % TRUTH_EVERY == 0) {
         const double dt = (double)TRUTH_EVERY / EXCHANGE_HZ;
         qs_scalar acc[3];
         for (int i = 0; i < 3; i++) {
@@ -213,7 +215,7 @@ static void send_state(px4_run *r)
         else
             r->count.dropped++;
     }
-    if (r->exchanges % BEAT_EVERY == 0)
+    if (k % BEAT_EVERY == 0 && k > 0)
         send_heartbeat(r);
 }
 
@@ -267,7 +269,7 @@ static void poll_input(px4_run *r)
 }
 
 /* The noise and the field PX4 needs, where the parameter set has none. */
-static void px4_sensors(px4_run *r)
+static void px4_sensors(px4_run *r, bool say)
 {
     qs_params *p = &r->p;
     bool noise = false;
@@ -285,19 +287,24 @@ static void px4_sensors(px4_run *r)
             *defaults[i].key = (qs_scalar)defaults[i].value;
             noise = true;
         }
-    if (noise)
+    if (noise && say)
         fprintf(stderr, "quadsim hil: note: PX4 drops sensors that repeat a value: the noise "
                         "the parameter set leaves at 0 is on (gyro %g rad/s, accel %g m/s^2, "
                         "baro %g Pa, mag %g T, GPS %g/%g m %g m/s)\n",
                 (double)p->gyro_noise_rad_s, (double)p->accel_noise_m_s2,
                 (double)p->baro_noise_pa, (double)p->mag_noise_t, (double)p->gps_pos_noise_m,
                 (double)p->gps_alt_noise_m, (double)p->gps_vel_noise_m_s);
-    if (p->mag_strength_t == 0) {
+    /* The presets' generic field (50 uT, 60 deg down, no declination) or none: PX4 would
+       find it off its own model by degrees. A field of the user's own is kept. */
+    const bool generic = p->mag_strength_t == QS_K(5e-5) && p->mag_declination_rad == 0 &&
+                         p->mag_inclination_rad == QS_K(1.0471975511965976);
+    if (p->mag_strength_t == 0 || generic) {
         const double d = 3.14159265358979323846 / 180.0;
         p->mag_strength_t = (qs_scalar)HOME_MAG_STRENGTH_T;
         p->mag_declination_rad = (qs_scalar)(HOME_MAG_DECLINATION_DEG * d);
         p->mag_inclination_rad = (qs_scalar)(HOME_MAG_INCLINATION_DEG * d);
-        if (fabs(r->su->home[0] - 47.397742) > 1.0 || fabs(r->su->home[1] - 8.545594) > 1.0)
+        if (say && (fabs(r->su->home[0] - 47.397742) > 1.0 ||
+                    fabs(r->su->home[1] - 8.545594) > 1.0))
             fprintf(stderr, "quadsim hil: note: the magnetic field is the default home's "
                             "(Zurich); for --home %.6f,%.6f set mag_strength_t, "
                             "mag_declination_rad and mag_inclination_rad to its field\n",
@@ -424,23 +431,30 @@ int hil_run_px4(const hil_setup *su)
                         su->baud);
     if (su->baud != NULL && !r.serial)
         return cli_fail(HIL_CMD, "--baud is for --serial");
-    px4_sensors(&r);
+    /* The start checked before anything is opened, with the noise and field PX4 needs. */
     hil_setup s2 = *su;
+    qs_params keep = r.p;
+    px4_sensors(&r, false);
     s2.p = r.p;
     int rc = hil_vehicle_start(&s2, 1.0 / (double)r.rate_hz, &r.v, &r.sensors);
     if (rc != 0)
         return rc;
-    if (hal_loop_init(&r.loop, &r.pf, &r.v, &r.p, &su->esc) != QS_OK)
-        return cli_fail(HIL_CMD, "cannot set up the ESCs");
+    r.p = keep;
     char msg[POSIX_MSG_MAX];
+    int lfd = -1;
     if (r.serial) {
         r.fd = posix_serial_open(su->serial, (uint32_t)baud, msg);
         if (r.fd < 0)
             return cli_fail(HIL_CMD, "--serial %s", msg);
-    } else {
-        const int lfd = posix_tcp_listen(su->addr, su->port, msg);
-        if (lfd < 0)
-            return cli_fail(HIL_CMD, "%s", msg);
+    } else if ((lfd = posix_tcp_listen(su->addr, su->port, msg)) < 0) {
+        return cli_fail(HIL_CMD, "%s", msg);
+    }
+    px4_sensors(&r, true);
+    if (hal_loop_init(&r.loop, &r.pf, &r.v, &r.p, &su->esc) != QS_OK) {
+        posix_stream_close(r.serial ? r.fd : lfd);
+        return cli_fail(HIL_CMD, "cannot set up the ESCs");
+    }
+    if (!r.serial) {
         fprintf(stderr, "quadsim hil: waiting for PX4 on TCP %s:%u\n", su->addr,
                 (unsigned)su->port);
         while (!hil_stop_requested && r.fd == -1) {
