@@ -64,9 +64,10 @@ static const char help_options[] =
     "  --lockstep            betaflight: one step per servo packet, as fast as the peer goes,\n"
     "                        simulated timestamps (Betaflight's SITL needs real time)\n"
     "  --failsafe S          lockstep: after S s of silence from the stack (wall clock;\n"
-    "                        default 2, 0 never) run on in real time without its outputs, as\n"
-    "                        a vehicle whose controller died: the ESCs time out, the motors\n"
-    "                        stop; the next packet resumes the lockstep\n"
+    "                        default 2, 0 never) with a motor turning, run on in real time\n"
+    "                        without its outputs, as a vehicle whose controller died: the\n"
+    "                        ESCs time out, the motors stop; the next packet resumes the\n"
+    "                        lockstep\n"
     "  --serial DEVICE       px4: PX4 HITL on a board, over its serial port (raw, 8N1), in\n"
     "                        real time; --baud N its rate (default 921600)\n"
     "  --ic NAME=V[,...]     the start, as quadsim run's rigid --ic (x, y, z, vx, ..., phi,\n"
@@ -140,6 +141,14 @@ void hil_log_row(FILE *f, const qs_vehicle *v, const qs_sensors *sensors, double
 {
     if (f != NULL)
         posix_csv_row_extra(f, v, sensors, NULL, dt_s, esc_us, 4);
+}
+
+bool hil_motors_running(const hal_loop *loop)
+{
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        if (loop->omega_cmd_rad_s[i] > 0)
+            return true;
+    return false;
 }
 
 void hil_note_signal_losses(const hal_esc esc[QS_ROTOR_COUNT], const hal_esc_config *cfg)

@@ -191,7 +191,8 @@ int hil_run_ardupilot(const hil_setup *su)
     while (!hil_stop_requested && !diverged && !done && rc == 0) {
         hal_ap_servo pkt;
         if (!posix_ap_recv(&r.net, &pkt)) {
-            if (r.started && su->failsafe_s > 0 && now_s() - last_packet >= su->failsafe_s) {
+            if (r.started && su->failsafe_s > 0 && now_s() - last_packet >= su->failsafe_s &&
+                hil_motors_running(&r.loop)) {
                 diverged = !run_alone(&r);
                 done = su->duration_s > 0 &&
                        sim_time_s(&r) >= su->duration_s - 0.5 / r.rate_hz;

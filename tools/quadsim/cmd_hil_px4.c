@@ -363,8 +363,8 @@ static bool run_lockstep(px4_run *r)
             continue;
         }
         /* Silence: after the first command, past --failsafe, run on in real time. */
-        if (r->count.actuators > 0 && r->su->failsafe_s > 0 &&
-            now_s() - last >= r->su->failsafe_s) {
+        if (r->su->failsafe_s > 0 && now_s() - last >= r->su->failsafe_s &&
+            hil_motors_running(&r->loop)) {
             r->count.failsafes++;
             fprintf(stderr, "quadsim hil: no HIL_ACTUATOR_CONTROLS from PX4 for %.3g s at t = "
                             "%.3f s: running on without its commands\n",

@@ -11,6 +11,7 @@
 #include <stdio.h>
 
 #include "hal/esc.h"
+#include "hal/loop.h"
 #include "posix/out_file.h"
 #include "qs/params.h"
 #include "qs/sensors.h"
@@ -58,6 +59,10 @@ void hil_log_row(FILE *f, const qs_vehicle *v, const qs_sensors *sensors, double
 
 /* The notes of ESCs that lost their signal (stderr), for the end of a run. */
 void hil_note_signal_losses(const hal_esc esc[QS_ROTOR_COUNT], const hal_esc_config *cfg);
+
+/* true when a motor is commanded to turn: only then has silence a vehicle to fail safe
+   (a stack waiting at its start, motors off, is left waiting). */
+bool hil_motors_running(const hal_loop *loop);
 
 int hil_run_ardupilot(const hil_setup *s);
 int hil_run_px4(const hil_setup *s);
