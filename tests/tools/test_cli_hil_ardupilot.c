@@ -362,15 +362,17 @@ static void test_rest(void)
         const jkey *a = key(&d, "imu.accel_body"), *g = key(&d, "imu.gyro");
         const jkey *q = key(&d, "quaternion"), *v = key(&d, "velocity"), *p = key(&d, "position");
         const jkey *r = key(&d, "rng_1");
+        /* A float build settles on the ground to its own round-off (~2e-6 of g). */
+        const double tol_a = scalar_float ? 5e-5 : 1e-6, tol_v = scalar_float ? 1e-6 : 1e-9;
         if (a && g && q && v && p && r) {
             bool at_rest = fabs(a->v[0]) < 1e-9 && fabs(a->v[1]) < 1e-9 &&
-                           fabs(a->v[2] + G0) < 1e-6;
+                           fabs(a->v[2] + G0) < tol_a;
             for (int i = 0; i < 3; i++)
-                at_rest = at_rest && fabs(g->v[i]) < 1e-9 && fabs(v->v[i]) < 1e-9;
+                at_rest = at_rest && fabs(g->v[i]) < 1e-9 && fabs(v->v[i]) < tol_v;
             at_rest = at_rest && fabs(q->v[0] - 1) < 1e-12 && fabs(q->v[1]) < 1e-12 &&
                       fabs(q->v[2]) < 1e-12 && fabs(q->v[3]) < 1e-12;
             /* NED: the CoM above the ground is a negative z; the rangefinder reads it. */
-            at_rest = at_rest && p->v[2] < 0 && p->v[2] > -0.5 && fabs(r->v[0] + p->v[2]) < 1e-9;
+            at_rest = at_rest && p->v[2] < 0 && p->v[2] > -0.5 && fabs(r->v[0] + p->v[2]) < tol_v;
             rest += at_rest;
         }
         if (k == 0)
