@@ -8,7 +8,7 @@ set(QS_FUZZ_SECONDS 60 CACHE STRING "Seconds each harness runs under the fuzz ta
 # The model core's hot loops are fixed-length stage sums: tracing their integer compares
 # (libFuzzer's value profile) told the fuzzer nothing and took half of fuzz_model's time.
 target_compile_options(qs_core PRIVATE -fno-sanitize-coverage=trace-cmp)
-set(QS_FUZZ_HARNESSES params script numbers esc model)
+set(QS_FUZZ_HARNESSES params script numbers esc model bridges)
 
 foreach(name IN LISTS QS_FUZZ_HARNESSES)
   set(exe fuzz_${name})
