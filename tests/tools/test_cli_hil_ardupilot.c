@@ -308,10 +308,20 @@ static pid_t start(uint16_t port, const char *const *more)
     args[n] = NULL;
     int cerr = 0;
     const pid_t pid = spawn_q(args, NULL, NULL, NULL, &cerr);
-    /* The bridge binds before anything else: wait for the port to answer a probe of our
-       own (a malformed packet, counted and ignored). */
-    const struct timespec tick = { 0, 20000000 };
-    nanosleep(&tick, NULL);
+    /* A packet sent before the bridge has bound its port is lost: wait until the kernel
+       lists 127.0.0.1:port as bound (Linux's /proc/net/udp: "0100007F:PORT" in hex). */
+    char want[32];
+    snprintf(want, sizeof want, " 0100007F:%04X ", port);
+    const struct timespec tick = { 0, 5000000 };
+    for (int k = 0; pid > 0 && k < 1000; k++) {
+        size_t len;
+        char *udp = read_all("/proc/net/udp", &len);
+        const bool bound = udp != NULL && strstr(udp, want) != NULL;
+        free(udp);
+        if (bound)
+            break;
+        nanosleep(&tick, NULL);
+    }
     return pid;
 }
 

@@ -67,7 +67,8 @@ typedef struct px4_counters {
     uint64_t actuators, heartbeats, other; /* messages in */
     uint64_t out, dropped;                 /* messages out, and those not written */
     uint64_t clamped, nan_controls;        /* commands outside 0..1, NaN */
-    uint64_t stale;                        /* actuator messages for an earlier exchange */
+    uint64_t stale;                        /* lockstep: commands stamped before the last
+                                              HIL_SENSOR (late) */
     uint64_t failsafes, steps_alone;
 } px4_counters;
 
@@ -484,11 +485,13 @@ int hil_run_px4(const hil_setup *su)
     const hal_px4_parser *pa = &r.parser;
     fprintf(stderr,
             "quadsim hil: %" PRIu64 " steps (%" PRIu64 " exchanges), messages in %" PRIu64
-            " (actuators %" PRIu64 " heartbeats %" PRIu64 " other %" PRIu64 ") out %" PRIu64
+            " (actuators %" PRIu64 " late %" PRIu64 " heartbeats %" PRIu64 " other %" PRIu64
+            ") out %" PRIu64
             " dropped %" PRIu64 ", bad crc %" PRIu64 " unknown id %" PRIu64 " wrong length %" PRIu64
             " skipped bytes %" PRIu64 ", commands clamped %" PRIu64 " nan %" PRIu64
             ", failsafes %" PRIu64 " (%" PRIu64 " steps alone)\n",
-            r.v.steps, r.exchanges, pa->frames_ok, k->actuators, k->heartbeats, k->other, k->out,
+            r.v.steps, r.exchanges, pa->frames_ok, k->actuators, k->stale, k->heartbeats,
+            k->other, k->out,
             k->dropped, pa->bad_crc, pa->unknown_id, pa->wrong_length, pa->skipped_bytes,
             k->clamped, k->nan_controls, k->failsafes, k->steps_alone);
     if (r.closed)
