@@ -13,59 +13,11 @@
  *   - the real-time loop: 2 s at 1 kHz, overruns and jitter within the bounds below;
  *   - every bad flag and RC line: exit 2, one line, nothing written.
  */
-#include "cli_harness.h"
-
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
+#include "hil_harness.h"
 
 #include "hal/bridge_betaflight.h"
 
-#define G0 9.80665
-
 static char p_rc[400], p_rc_bad[400], p_log[400];
-
-/* The log's header: run's rigid-model header, then the four ESC inputs as received. */
-static const char log_header[] =
-    "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,p_rad_s,q_rad_s,"
-    "r_rad_s,omega1_rad_s,omega2_rad_s,omega3_rad_s,omega4_rad_s,acc_x_m_s2,acc_y_m_s2,"
-    "acc_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,baro_pa,mag_x_t,mag_y_t,mag_z_t,"
-    "gps_x_m,gps_y_m,gps_z_m,gps_vx_m_s,gps_vy_m_s,gps_vz_m_s,wind_x_m_s,wind_y_m_s,wind_z_m_s,"
-    "battery_v,battery_a,esc1_us,esc2_us,esc3_us,esc4_us\n";
-
-static int udp_bind(uint16_t port)
-{
-    const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-    struct sockaddr_in sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sin_family = AF_INET;
-    sa.sin_port = htons(port);
-    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (fd < 0 || bind(fd, (struct sockaddr *)&sa, sizeof sa) != 0) {
-        if (fd >= 0)
-            close(fd);
-        return -1;
-    }
-    return fd;
-}
-
-static void udp_send(int fd, uint16_t port, const void *buf, size_t n)
-{
-    struct sockaddr_in sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sin_family = AF_INET;
-    sa.sin_port = htons(port);
-    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    (void)sendto(fd, buf, n, 0, (struct sockaddr *)&sa, sizeof sa);
-}
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* What the peer saw of one run. */
 typedef struct peer_log {
@@ -295,7 +247,7 @@ static void test_climb_and_bad_packets(void)
     char *log = read_all(p_log, &len);
     QS_CHECK(log != NULL && len > 0 && log[len - 1] == '\n');
     if (log != NULL) {
-        QS_CHECK(strncmp(log, log_header, strlen(log_header)) == 0);
+        QS_CHECK(strncmp(log, hil_log_header, strlen(hil_log_header)) == 0);
         QS_CHECK_INT(count_char(log, len, '\n'), 1 + 1501);
         /* The last row's ESC columns: 1700 us as received. */
         const char *last = log + len - 2;
@@ -504,17 +456,8 @@ static void test_bad_input(void)
 
 int main(int argc, char **argv)
 {
-    if (argc < 2) {
-        fprintf(stderr, "usage: test_cli_hil PATH_TO_QUADSIM\n");
-        return 2;
-    }
-    quadsim = argv[1];
-    csv_want_header = log_header;
-    if (!scratch_setup("cli_hil_XXXXXX")) {
-        QS_FAIL("setup of the scratch directory");
-        return qs_test_finish("test_cli_hil");
-    }
-    probe_scalar();
+    if (!hil_test_setup(argc, argv, "test_cli_hil", "cli_hil_XXXXXX"))
+        return argc < 2 ? 2 : qs_test_finish("test_cli_hil");
     snprintf(p_rc, sizeof p_rc, "%s/fly.rc", scratch);
     snprintf(p_rc_bad, sizeof p_rc_bad, "%s/bad.rc", scratch);
     snprintf(p_log, sizeof p_log, "%s/hil.csv", scratch);

@@ -16,29 +16,15 @@
  *   - the same session twice gives the same log bytes (noise on, seeded);
  *   - bad flags: exit 2, one line. And the round trips per second, printed.
  */
-#include "cli_harness.h"
+#include "hil_harness.h"
 
-#include <arpa/inet.h>
 #include <ctype.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
 
 #include "hal/bridge_ardupilot.h"
-
-#define G0 9.80665
 #define PI 3.14159265358979323846
 
 static char p_log[400], p_log2[400], p_noise[400];
 
-/* The log's header: run's rigid-model header, then the four ESC inputs as received (the
-   Betaflight bridge's columns). */
-static const char log_header[] =
-    "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,p_rad_s,q_rad_s,"
-    "r_rad_s,omega1_rad_s,omega2_rad_s,omega3_rad_s,omega4_rad_s,acc_x_m_s2,acc_y_m_s2,"
-    "acc_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,baro_pa,mag_x_t,mag_y_t,mag_z_t,"
-    "gps_x_m,gps_y_m,gps_z_m,gps_vx_m_s,gps_vy_m_s,gps_vz_m_s,wind_x_m_s,wind_y_m_s,wind_z_m_s,"
-    "battery_v,battery_a,esc1_us,esc2_us,esc3_us,esc4_us\n";
 
 /* ---- A strict JSON parser (RFC 8259 values; numbers kept as doubles). ---- */
 
@@ -237,29 +223,10 @@ static const jkey *key(const jdoc *d, const char *path)
 
 /* ---- The fake ArduPilot. ---- */
 
+/* The peer sends from an ephemeral port, as ArduPilot does. */
 static int peer_socket(void)
 {
-    const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-    struct sockaddr_in sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sin_family = AF_INET;
-    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK); /* an ephemeral port, as ArduPilot's */
-    if (fd < 0 || bind(fd, (struct sockaddr *)&sa, sizeof sa) != 0) {
-        if (fd >= 0)
-            close(fd);
-        return -1;
-    }
-    return fd;
-}
-
-static void send_to(int fd, uint16_t port, const void *buf, size_t n)
-{
-    struct sockaddr_in sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sin_family = AF_INET;
-    sa.sin_port = htons(port);
-    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    (void)sendto(fd, buf, n, 0, (struct sockaddr *)&sa, sizeof sa);
+    return udp_bind(0);
 }
 
 static void send_servo(int fd, uint16_t port, uint32_t count, uint16_t rate, const uint16_t pwm[4],
@@ -273,7 +240,7 @@ static void send_servo(int fd, uint16_t port, uint32_t count, uint16_t rate, con
     for (int i = 0; i < 4; i++)
         s.pwm_us[i] = pwm[i];
     uint8_t b[HAL_AP_SERVO32_BYTES];
-    send_to(fd, port, b, hal_ap_servo_encode(&s, b));
+    udp_send(fd, port, b, hal_ap_servo_encode(&s, b));
 }
 
 /* One reply within timeout_ms: its length (0: none). */
@@ -287,13 +254,6 @@ static size_t recv_line(int fd, char *buf, size_t cap, int timeout_ms)
         return 0;
     buf[n] = 0;
     return (size_t)n;
-}
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* Start quadsim hil --protocol ardupilot-json --port port with more args (NULL-ended). */
@@ -323,18 +283,6 @@ static pid_t start(uint16_t port, const char *const *more)
         nanosleep(&tick, NULL);
     }
     return pid;
-}
-
-static int exit_status(int st)
-{
-    return st >= 0 && WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static char *stderr_text(void)
-{
-    size_t len;
-    char *e = read_all(cap_err, &len);
-    return e != NULL ? e : strdup("");
 }
 
 static const uint16_t idle[4] = { 1000, 1000, 1000, 1000 };
@@ -432,12 +380,12 @@ static void test_frames(void)
     bad[1] = 0x48;
     bad[2] = 0xb0;
     bad[3] = 0x04;
-    send_to(fd, port, bad, 39);
-    send_to(fd, port, bad, 72);
+    udp_send(fd, port, bad, 39);
+    udp_send(fd, port, bad, 72);
     bad[2] = bad[3] = 0;
-    send_to(fd, port, bad, 40);
+    udp_send(fd, port, bad, 40);
     bad[0] = 0x00;
-    send_to(fd, port, bad, 40);
+    udp_send(fd, port, bad, 40);
     QS_CHECK(recv_line(fd, b, sizeof b, 200) == 0);
     /* A gap: frames 2..4 lost; one step of 1/1200 s: t = 3/1200. */
     send_servo(fd, port, 5, 1200, idle, 16);
@@ -667,17 +615,8 @@ static void test_bad_input(void)
 
 int main(int argc, char **argv)
 {
-    if (argc < 2) {
-        fprintf(stderr, "usage: test_cli_hil_ardupilot PATH_TO_QUADSIM\n");
-        return 2;
-    }
-    quadsim = argv[1];
-    csv_want_header = log_header;
-    if (!scratch_setup("cli_hil_ap_XXXXXX")) {
-        QS_FAIL("setup of the scratch directory");
-        return qs_test_finish("test_cli_hil_ardupilot");
-    }
-    probe_scalar();
+    if (!hil_test_setup(argc, argv, "test_cli_hil_ardupilot", "cli_hil_ap_XXXXXX"))
+        return argc < 2 ? 2 : qs_test_finish("test_cli_hil_ardupilot");
     snprintf(p_log, sizeof p_log, "%s/ap.csv", scratch);
     snprintf(p_log2, sizeof p_log2, "%s/ap2.csv", scratch);
     snprintf(p_noise, sizeof p_noise, "%s/noise.params", scratch);

@@ -19,17 +19,11 @@
  */
 /* posix_openpt, grantpt, unlockpt and ptsname are XSI. */
 #define _XOPEN_SOURCE 700
-#include "cli_harness.h"
+#include "hil_harness.h"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <netinet/tcp.h>
-#include <poll.h>
-#include <sys/socket.h>
 
 #include "hal/bridge_px4.h"
-
-#define G0 9.80665
 #define PI 3.14159265358979323846
 /* The default home and its field (cmd_hil_px4.c: PX4's world magnetic model there). */
 #define HOME_LAT 47.397742
@@ -40,32 +34,14 @@
 
 static char p_log[400], p_log2[400], p_quiet[400];
 
-static const char log_header[] =
-    "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,phi_rad,theta_rad,psi_rad,p_rad_s,q_rad_s,"
-    "r_rad_s,omega1_rad_s,omega2_rad_s,omega3_rad_s,omega4_rad_s,acc_x_m_s2,acc_y_m_s2,"
-    "acc_z_m_s2,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,baro_pa,mag_x_t,mag_y_t,mag_z_t,"
-    "gps_x_m,gps_y_m,gps_z_m,gps_vx_m_s,gps_vy_m_s,gps_vz_m_s,wind_x_m_s,wind_y_m_s,wind_z_m_s,"
-    "battery_v,battery_a,esc1_us,esc2_us,esc3_us,esc4_us\n";
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* Connect to quadsim as PX4 does: retry until it listens (at most 5 s). */
 static int connect_px4(uint16_t port)
 {
     const double t0 = now_s();
     while (now_s() - t0 < 5.0) {
         const int fd = socket(AF_INET, SOCK_STREAM, 0);
-        struct sockaddr_in sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sin_family = AF_INET;
-        sa.sin_port = htons(port);
-        sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-        if (fd >= 0 && connect(fd, (struct sockaddr *)&sa, sizeof sa) == 0) {
+        const struct sockaddr_in sa = loopback(port);
+        if (fd >= 0 && connect(fd, (const struct sockaddr *)&sa, sizeof sa) == 0) {
             const int one = 1;
             (void)setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
             return fd;
@@ -189,18 +165,6 @@ static pid_t start(uint16_t port, const char *const *more)
     args[n] = NULL;
     int cerr = 0;
     return spawn_q(args, NULL, NULL, NULL, &cerr);
-}
-
-static int exit_status(int st)
-{
-    return st >= 0 && WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static char *stderr_text(void)
-{
-    size_t len;
-    char *e = read_all(cap_err, &len);
-    return e != NULL ? e : strdup("");
 }
 
 /* n exchanges in lockstep, controls u(k); the session's stats. */
@@ -535,17 +499,8 @@ static void test_bad_input(void)
 
 int main(int argc, char **argv)
 {
-    if (argc < 2) {
-        fprintf(stderr, "usage: test_cli_hil_px4 PATH_TO_QUADSIM\n");
-        return 2;
-    }
-    quadsim = argv[1];
-    csv_want_header = log_header;
-    if (!scratch_setup("cli_hil_px4_XXXXXX")) {
-        QS_FAIL("setup of the scratch directory");
-        return qs_test_finish("test_cli_hil_px4");
-    }
-    probe_scalar();
+    if (!hil_test_setup(argc, argv, "test_cli_hil_px4", "cli_hil_px4_XXXXXX"))
+        return argc < 2 ? 2 : qs_test_finish("test_cli_hil_px4");
     snprintf(p_log, sizeof p_log, "%s/px4.csv", scratch);
     snprintf(p_log2, sizeof p_log2, "%s/px4b.csv", scratch);
     snprintf(p_quiet, sizeof p_quiet, "%s/quiet.params", scratch);
