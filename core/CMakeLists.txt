@@ -8,6 +8,7 @@ configure_file(include/qs/config.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/qs/con
 
 add_library(qs_core STATIC
   src/error.c
+  src/fixed.c
   src/names.c
   src/params.c
   src/presets.c
