@@ -13,6 +13,7 @@ endfunction()
 
 # core/
 qs_add_test(test_trig core/test_trig.c qs_core)
+qs_add_test(test_fixed core/test_fixed.c qs_core)
 qs_add_test(test_params core/test_params.c qs_core)
 qs_add_test(test_presets core/test_presets.c qs_core)
 qs_add_test(test_mixer core/test_mixer.c qs_core)
