@@ -103,8 +103,8 @@ qs_q_angle qs_q_angle_from_rad(int32_t rad, unsigned frac_bits);
  * The radians of a in (-pi, pi], in Q(frac_bits): round(s pi 2^(f-31)) with s = a read as
  * a signed number in (-2^31, 2^31] (a = 2^31 gives +pi), halves up, via pi * 2^61 rounded
  * to 64 bits. Error <= 0.5 LSB + 2^(f-62) (measured 0.500000 LSB to 6 places, f 0..29).
- * frac_bits 0..29 (pi 2^29 < 2^31); 30 and 31:
- * clamped to +-INT32_MAX where out of range (there is no status here); more: returns 0.
+ * frac_bits 0..29 (pi 2^29 < 2^31); 30 and 31: clamped to +-INT32_MAX where out of range
+ * (there is no status here); more: returns 0.
  * qs_q_angle_to_rad(qs_q_angle_from_rad(r, f), f) == r for |r| < pi 2^f, f <= 29 (the
  * angle's unit is finer than half an LSB of Q29; tested).
  */
