@@ -17,6 +17,7 @@ add_library(qs_core STATIC
   src/rotor_lag.c
   src/battery.c
   src/model_paper.c
+  src/model_paper_q.c
   src/model_rigid.c
   src/quat.c
   src/sensors.c

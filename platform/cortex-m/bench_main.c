@@ -15,11 +15,13 @@
  * quadratic drag on a mean wind, ground effect), motor lag busy; rigid-effects: and the
  * Dryden turbulence and a real battery; rigid-effects-imu: and the sensors' IMU realism,
  * magnetometer and GPS updated every step (qs_sensors_update, double precision: soft-float
- * on this FPU).
+ * on this FPU); and paper / paper-lag again in fixed point (qs/model_paper_q.h, scalar
+ * "fixed": integers only, the same on every core).
  */
 #include <stdint.h>
 
 #include "cm_systick.h"
+#include "qs/model_paper_q.h"
 #include "qs/params.h"
 #include "qs/vehicle.h"
 #include "cm_startup.h"
@@ -147,16 +149,56 @@ static uint32_t measure(bool busy)
     return (uint32_t)(cm_systick_cycles() - t0);
 }
 
-static void report(const char *name, uint32_t ticks)
+/* The fixed-point paper model from the same start as start(QS_MODEL_PAPER). */
+static qs_paper_q pq;
+static int32_t cmd_qa[QS_ROTOR_COUNT], cmd_qb[QS_ROTOR_COUNT];
+
+static void start_q(void)
+{
+    qs_params p;
+    qs_frame frame;
+    (void)qs_params_preset("paper-table1", &p);
+    (void)qs_frame_preset(QS_FRAME_PAPER, &p, &frame);
+    (void)qs_paper_q_init(&pq, &p, &frame, 0.001);
+    double x[QS_PAPER_NX] = { 0 };
+    x[QS_PAPER_Z] = 10;
+    x[QS_PAPER_PHI] = 0.2;
+    x[QS_PAPER_DPHI] = 0.3;
+    x[QS_PAPER_THETA] = 0.1;
+    x[QS_PAPER_DPSI] = 0.5;
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        x[QS_PAPER_OMEGA1 + i] = (double)omega_a[i];
+        cmd_qa[i] = qs_paper_q_omega((double)omega_a[i], &pq.status);
+        cmd_qb[i] = qs_paper_q_omega((double)omega_b[i], &pq.status);
+    }
+    qs_paper_q_set_state(&pq, x);
+}
+
+static uint32_t measure_q(bool busy)
+{
+    const uint64_t t0 = cm_systick_cycles();
+    for (uint32_t k = 0; k < STEPS; k++)
+        qs_paper_q_step(&pq, busy && (k / 50u) % 2u ? cmd_qb : cmd_qa);
+    return (uint32_t)(cm_systick_cycles() - t0);
+}
+
+static void report_as(const char *name, const char *scalar, uint32_t ticks)
 {
     const uint32_t per_step = (ticks * INSTR_PER_TICK + STEPS / 2u) / STEPS;
     char *p = cm_put_str(buf, "instructions_per_step " CM_PRESET " ");
     p = cm_put_str(p, name);
-    p = cm_put_str(p, " " QS_SCALAR_NAME " ");
+    p = cm_put_str(p, " ");
+    p = cm_put_str(p, scalar);
+    p = cm_put_str(p, " ");
     p = cm_put_u32(p, per_step);
     p = cm_put_str(p, "\n");
     *p = '\0';
     cm_semihost_write0(buf);
+}
+
+static void report(const char *name, uint32_t ticks)
+{
+    report_as(name, QS_SCALAR_NAME, ticks);
 }
 
 int main(void)
@@ -205,6 +247,12 @@ int main(void)
         (void)measure(true);
         start_effects(level);
         report(effects[level], measure(true));
+    }
+    for (int lag = 0; lag < 2; lag++) {
+        start_q();
+        (void)measure_q(lag);
+        start_q();
+        report_as(lag ? "paper-lag" : "paper", "fixed", measure_q(lag));
     }
     cm_semihost_exit(1);
 }

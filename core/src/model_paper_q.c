@@ -1,0 +1,341 @@
+#include "qs/model_paper_q.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "qs/rotor_lag.h"
+
+#define PI 3.14159265358979323846
+
+/* State groups, each with its format and its derivative's (model_paper_q.h). */
+enum { G_POS = 0, G_VEL, G_ANGLE, G_RATE, G_OMEGA, G_COUNT };
+
+static const uint8_t group_of[QS_PAPER_NX] = {
+    [QS_PAPER_X] = G_POS,       [QS_PAPER_Y] = G_POS,       [QS_PAPER_Z] = G_POS,
+    [QS_PAPER_VX] = G_VEL,      [QS_PAPER_VY] = G_VEL,      [QS_PAPER_VZ] = G_VEL,
+    [QS_PAPER_PHI] = G_ANGLE,   [QS_PAPER_THETA] = G_ANGLE, [QS_PAPER_PSI] = G_ANGLE,
+    [QS_PAPER_DPHI] = G_RATE,   [QS_PAPER_DTHETA] = G_RATE, [QS_PAPER_DPSI] = G_RATE,
+    [QS_PAPER_OMEGA1] = G_OMEGA, [QS_PAPER_OMEGA1 + 1] = G_OMEGA,
+    [QS_PAPER_OMEGA1 + 2] = G_OMEGA, [QS_PAPER_OMEGA1 + 3] = G_OMEGA,
+};
+
+/* Binary-angle units per radian: 2^32 / (2 pi). */
+#define ANGLE_PER_RAD (4294967296.0 / (2.0 * PI))
+
+/* v as m 2^-s with m in [2^28, 2^29) (exact operations only: the same bits everywhere). */
+static qs_q_k konst(double v)
+{
+    qs_q_k k = { 0, 0 };
+    if (v == 0 || !isfinite(v))
+        return k;
+    int e;
+    const double f = frexp(v, &e); /* v = f 2^e, 0.5 <= |f| < 1 */
+    double m = nearbyint(ldexp(f, 29));
+    if (fabs(m) >= 536870912.0) { /* rounded up to 2^29 */
+        m = m / 2;
+        e++;
+    }
+    k.m = (int32_t)m;
+    k.s = 29 - e;
+    return k;
+}
+
+/*
+ * 64 x 32-bit products without 128-bit arithmetic (Cortex-M has none): a m as
+ * hi 2^32 + lo, from a's two 32-bit halves; then its rounding shifts.
+ */
+typedef struct q_wide {
+    int64_t hi;  /* floor(a m / 2^32) */
+    uint32_t lo; /* a m mod 2^32 */
+} q_wide;
+
+static QS_ALWAYS_INLINE q_wide wmul(int64_t a, int32_t m)
+{
+    const int64_t ah = a >> 32; /* |ah| < 2^31 */
+    const int64_t pl = (int64_t)((uint64_t)a & 0xffffffffu) * m; /* |.| < 2^63 */
+    const q_wide w = { ah * m + (pl >> 32), (uint32_t)((uint64_t)pl & 0xffffffffu) };
+    return w;
+}
+
+/* round(w / 2^s), halves up, 1 <= s <= 94; the callers' bounds keep the result in int64. */
+static QS_ALWAYS_INLINE int64_t wshr(q_wide w, int s)
+{
+    if (s > 32) /* the half is 2^(s-33) in hi's units; lo < 2^32 never reaches one of them */
+        return (w.hi + ((int64_t)1 << (s - 33))) >> (s - 32);
+    const uint64_t lo = (uint64_t)w.lo + ((uint64_t)1 << (s - 1));
+    const int64_t hi = w.hi + (int64_t)(lo >> 32);
+    return hi * ((int64_t)1 << (32 - s)) + (int64_t)((lo & 0xffffffffu) >> s);
+}
+
+/* round(a k 2^-d) (a's fraction bits d above the result's). */
+static QS_ALWAYS_INLINE int64_t mulk(int64_t a, qs_q_k k, int d)
+{
+    return wshr(wmul(a, k.m), k.s + d);
+}
+
+int32_t qs_paper_q_omega(double omega_rad_s, qs_q_status *st)
+{
+    if (!(omega_rad_s > 0)) /* NaN, negative, -0 */
+        return 0;
+    return qs_q_from_double(omega_rad_s, QS_PQ_OMEGA_FRAC, st);
+}
+
+qs_err qs_paper_q_init(qs_paper_q *m, const qs_params *p, const qs_frame *f, double dt_s)
+{
+    if (m == NULL || p == NULL || f == NULL || !(dt_s > 0))
+        return QS_ERR_ARG;
+    memset(m, 0, sizeof *m);
+    /* The constants the floating-point model takes (qs_paper_init), in double. */
+    qs_paper_model fm;
+    qs_err err = qs_paper_init(&fm, p, f);
+    if (err != QS_OK)
+        return err;
+    /* Mixer rows over (omega / 4096)^2, each over its mass or inertia: a_kj = scale_k
+       coef_kj 4096^2 / (M, Ix, Iy, Iz): U1/M and U2/Ix ... come out whole, one rounding. */
+    const double over[4] = { (double)fm.inv_mass_1_kg, (double)fm.euler.inv_ix,
+                             (double)fm.euler.inv_iy, (double)fm.euler.inv_iz };
+    for (int k = 0; k < 4; k++) {
+        double a[QS_ROTOR_COUNT], amax = 0;
+        for (int j = 0; j < QS_ROTOR_COUNT; j++) {
+            a[j] = (double)fm.mixer.scale[k] * (double)fm.mixer.coef[k][j] * 4096.0 * 4096.0 *
+                   over[k];
+            amax = fmax(amax, fabs(a[j]));
+        }
+        const qs_q_k row = konst(amax);
+        m->a_s[k] = row.s;
+        for (int j = 0; j < QS_ROTOR_COUNT; j++)
+            m->a_m[k][j] = (int32_t)nearbyint(ldexp(a[j], row.s));
+    }
+    for (int j = 0; j < QS_ROTOR_COUNT; j++)
+        m->spin[j] = fm.mixer.spin[j] > 0 ? 1 : -1;
+    m->kx = konst((double)fm.euler.kx);
+    m->ky = konst((double)fm.euler.ky);
+    m->kz = konst((double)fm.euler.kz);
+    m->jx = konst((double)fm.jx);
+    m->jy = konst((double)fm.jy);
+    m->gravity = (int64_t)nearbyint(ldexp((double)fm.gravity_m_s2, QS_PQ_K_FRAC));
+    qs_rotor_lag lag;
+    if ((err = qs_rotor_lag_init(&lag, p)) != QS_OK)
+        return err;
+    m->rate_up = konst((double)lag.inv_tau_up_1_s);
+    m->rate_down = konst((double)lag.inv_tau_down_1_s);
+    /* From each derivative's format to its state's, times h/2, h, h/6. */
+    const double conv[G_COUNT] = {
+        [G_POS] = ldexp(1.0, QS_PQ_POS_FRAC - QS_PQ_VEL_FRAC),
+        [G_VEL] = ldexp(1.0, QS_PQ_VEL_FRAC - QS_PQ_K_FRAC),
+        [G_ANGLE] = ANGLE_PER_RAD * ldexp(1.0, -QS_PQ_RATE_FRAC),
+        [G_RATE] = ldexp(1.0, QS_PQ_RATE_FRAC - QS_PQ_K_FRAC),
+        [G_OMEGA] = ldexp(1.0, QS_PQ_OMEGA_FRAC - QS_PQ_OMEGA_K_FRAC),
+    };
+    for (int g = 0; g < G_COUNT; g++) {
+        m->half[g] = konst(conv[g] * dt_s / 2);
+        m->full[g] = konst(conv[g] * dt_s);
+        m->sixth[g] = konst(conv[g] * dt_s / 6);
+    }
+    /* The shifts the step takes must be right shifts (and the final ones above 32 bits, as
+       its remainder arithmetic has them): they are for every vehicle with accelerations
+       below 2^20 per unit of (omega/4096)^2 and steps up to 0.1 s; refuse one beyond. */
+    for (int r = 0; r < 4; r++)
+        if (m->a_s[r] + 31 - QS_PQ_K_FRAC < 1)
+            return QS_ERR_RANGE;
+    const qs_q_k *all[] = { &m->kx, &m->ky, &m->kz, &m->jx, &m->jy };
+    const int d[] = { 2 * QS_PQ_RATE_FRAC - QS_PQ_K_FRAC, QS_PQ_RATE_FRAC + 17 - QS_PQ_K_FRAC };
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+        if (all[i]->m != 0 && all[i]->s + d[i < 3 ? 0 : 1] < 1)
+            return QS_ERR_RANGE;
+    for (int g = 0; g < G_COUNT; g++)
+        if (m->half[g].s < 1 || m->full[g].s < 1 || m->sixth[g].s <= 32)
+            return QS_ERR_RANGE;
+    return QS_OK;
+}
+
+static const int frac_of[G_COUNT] = { QS_PQ_POS_FRAC, QS_PQ_VEL_FRAC, 0, QS_PQ_RATE_FRAC,
+                                      QS_PQ_OMEGA_FRAC };
+
+void qs_paper_q_set_state(qs_paper_q *m, const double x[QS_PAPER_NX])
+{
+    memset(m->rem, 0, sizeof m->rem);
+    for (int i = 0; i < QS_PAPER_NX; i++) {
+        const int g = group_of[i];
+        if (g == G_ANGLE) {
+            /* wrapped into one turn, then its 2^32 parts */
+            double turns = x[i] / (2.0 * PI);
+            turns -= floor(turns);
+            const double bits = nearbyint(ldexp(turns, 32));
+            m->x[i] = (int32_t)(uint32_t)(bits >= 4294967296.0 ? 0.0 : bits);
+        } else {
+            m->x[i] = qs_q_from_double(x[i], (unsigned)frac_of[g], &m->status);
+        }
+    }
+}
+
+void qs_paper_q_get_state(const qs_paper_q *m, double x[QS_PAPER_NX])
+{
+    for (int i = 0; i < QS_PAPER_NX; i++) {
+        const int g = group_of[i];
+        x[i] = g == G_ANGLE ? (double)m->x[i] / ANGLE_PER_RAD
+                            : qs_q_to_double(m->x[i], (unsigned)frac_of[g]);
+    }
+}
+
+/* What the right-hand side sees of the motors over one step (qs_rotor_input's). */
+typedef struct q_rotors {
+    int32_t cmd[QS_ROTOR_COUNT];
+    qs_q_k rate[QS_ROTOR_COUNT];
+} q_rotors;
+
+/*
+ * f(x), term by term as paper_body and paper_rotors (model_paper.c):
+ *   dx = vx, dvx = (U1/M) sin(theta) sin(phi), dvy = (U1/M) sin(theta) cos(phi),
+ *   dvz = (U1/M) cos(theta) - g                                           eq. (6)
+ *   ddphi = U2/Ix + kx dtheta dpsi - jx dtheta w                          eq. (10)
+ *   ddtheta = U3/Iy + ky dphi dpsi + jy dphi w,  ddpsi = U4/Iz + kz dphi dtheta  (11)
+ *   domega_i = (cmd_i - omega_i) / tau
+ * The derivatives are 64-bit, 40 fraction bits (30 for the rotors'): a derivative that
+ * holds still (a constant torque) would otherwise be rounded the same way at every stage,
+ * a bias no remainder can carry; at 2^-40 it is far below the floating-point model's own.
+ */
+static void deriv(const qs_paper_q *m, const int32_t *x, const q_rotors *in, int64_t *k)
+{
+    /* The mixer: U_k / (M, I) = sum_j a_kj r_j^2, r = omega / 4096 (Q0.31: omega's
+       Q12.19 bits); rows shifted to Q40. */
+    int64_t sq[QS_ROTOR_COUNT], w = 0;
+    for (int j = 0; j < QS_ROTOR_COUNT; j++) {
+        const int64_t om = x[QS_PAPER_OMEGA1 + j];
+        sq[j] = (om * om + ((int64_t)1 << 30)) >> 31;
+        w += m->spin[j] * om;
+    }
+    int64_t u[4];
+    for (int r = 0; r < 4; r++) {
+        int64_t acc = 0;
+        for (int j = 0; j < QS_ROTOR_COUNT; j++)
+            acc += (int64_t)m->a_m[r][j] * sq[j];
+        const int t = m->a_s[r] + 31 - QS_PQ_K_FRAC; /* >= 1: qs_paper_q_init */
+        u[r] = (acc + ((int64_t)1 << (t - 1))) >> t;
+    }
+    /* w (Q12.19 sum, below 2^33) as Q14.17 for the gyroscopic products */
+    const int32_t w17 = (int32_t)((w + 2) >> 2);
+
+    int32_t s_phi, c_phi, s_theta, c_theta;
+    qs_q_sincos((qs_q_angle)x[QS_PAPER_PHI], &s_phi, &c_phi);
+    qs_q_sincos((qs_q_angle)x[QS_PAPER_THETA], &s_theta, &c_theta);
+
+    const int64_t a_thrust = u[0];
+    const int64_t a_tilt = wshr(wmul(a_thrust, s_theta), 30);
+    k[QS_PAPER_X] = x[QS_PAPER_VX];
+    k[QS_PAPER_Y] = x[QS_PAPER_VY];
+    k[QS_PAPER_Z] = x[QS_PAPER_VZ];
+    k[QS_PAPER_VX] = wshr(wmul(a_tilt, s_phi), 30);
+    k[QS_PAPER_VY] = wshr(wmul(a_tilt, c_phi), 30);
+    k[QS_PAPER_VZ] = wshr(wmul(a_thrust, c_theta), 30) - m->gravity;
+
+    const int64_t dphi = x[QS_PAPER_DPHI], dtheta = x[QS_PAPER_DTHETA], dpsi = x[QS_PAPER_DPSI];
+    k[QS_PAPER_PHI] = dphi;
+    k[QS_PAPER_THETA] = dtheta;
+    k[QS_PAPER_PSI] = dpsi;
+    /* k times two rates (Q6.25 each: Q50, 10 bits over Q40); J/I times a rate and w
+       (Q6.25 x Q14.17: Q42, 2 bits over). Each product whole, rounded once. */
+    const int d_kk = 2 * QS_PQ_RATE_FRAC - QS_PQ_K_FRAC;
+    const int d_jw = QS_PQ_RATE_FRAC + 17 - QS_PQ_K_FRAC;
+    k[QS_PAPER_DPHI] = u[1] + mulk(dtheta * dpsi, m->kx, d_kk) - mulk(dtheta * w17, m->jx, d_jw);
+    k[QS_PAPER_DTHETA] = u[2] + mulk(dphi * dpsi, m->ky, d_kk) + mulk(dphi * w17, m->jy, d_jw);
+    k[QS_PAPER_DPSI] = u[3] + mulk(dphi * dtheta, m->kz, d_kk);
+    /* The lag: (cmd - omega) (Q12.19) / tau -> Q30. */
+    for (int j = 0; j < QS_ROTOR_COUNT; j++)
+        k[QS_PAPER_OMEGA1 + j] =
+            mulk((int64_t)in->cmd[j] - x[QS_PAPER_OMEGA1 + j], in->rate[j],
+                 QS_PQ_OMEGA_FRAC - QS_PQ_OMEGA_K_FRAC);
+}
+
+/* As qs_rotor_lag_prepare: each rotor's rate for the step; an ideal motor snaps. */
+static void prepare(const qs_paper_q *m, int32_t *x, const int32_t cmd[QS_ROTOR_COUNT],
+                    q_rotors *in)
+{
+    for (int j = 0; j < QS_ROTOR_COUNT; j++) {
+        const bool up = cmd[j] > x[QS_PAPER_OMEGA1 + j];
+        const qs_q_k rate = up ? m->rate_up : m->rate_down;
+        in->cmd[j] = cmd[j];
+        in->rate[j] = rate;
+        if (rate.m == 0)
+            x[QS_PAPER_OMEGA1 + j] = cmd[j];
+    }
+}
+
+void qs_paper_q_deriv(const qs_paper_q *m, const int32_t x[QS_PAPER_NX],
+                      const int32_t cmd[QS_ROTOR_COUNT], int64_t dxdt[QS_PAPER_NX])
+{
+    int32_t xs[QS_PAPER_NX];
+    memcpy(xs, x, sizeof xs);
+    q_rotors in;
+    prepare(m, xs, cmd, &in);
+    deriv(m, x, &in, dxdt);
+}
+
+/* x + d, saturating; angles wrap (their bits add modulo 2^32). */
+static inline int32_t advance(int g, int32_t x, int64_t d, qs_q_status *st)
+{
+    if (g == G_ANGLE)
+        return (int32_t)((uint32_t)x + (uint32_t)(uint64_t)d); /* d < pi a step: exact */
+    return qs_q_sat32((int64_t)x + d, st);
+}
+
+/* round(a k), a within int32 (a state's own value): one 32 x 32 -> 64 product. */
+static QS_ALWAYS_INLINE int64_t mulk32(int64_t a, qs_q_k k)
+{
+    return ((int64_t)(int32_t)a * k.m + ((int64_t)1 << (k.s - 1))) >> k.s;
+}
+
+/* x + c k per state; the positions' and angles' k are states (int32): the short product. */
+static void stage(qs_paper_q *m, const int32_t *x, const int64_t *k, const qs_q_k *c,
+                  int32_t *xt)
+{
+    for (int i = 0; i < QS_PAPER_NX; i++) {
+        const int g = group_of[i];
+        const int64_t d = g == G_POS || g == G_ANGLE ? mulk32(k[i], c[g]) : mulk(k[i], c[g], 0);
+        xt[i] = advance(g, x[i], d, &m->status);
+    }
+}
+
+/*
+ * RK4 (qs/rk4.h): x + h/6 (k1 + 2 k2 + 2 k3 + k4), the stage sum in 64 bits and one
+ * rounding, whose remainder is carried into the next step (m->rem): an increment of a
+ * fraction of the last place would otherwise be rounded the same way every step.
+ */
+void qs_paper_q_step(qs_paper_q *m, const int32_t cmd[QS_ROTOR_COUNT])
+{
+    q_rotors in;
+    prepare(m, m->x, cmd, &in);
+    int64_t k[QS_PAPER_NX], acc[QS_PAPER_NX];
+    int32_t xt[QS_PAPER_NX];
+    deriv(m, m->x, &in, k);
+    for (int i = 0; i < QS_PAPER_NX; i++)
+        acc[i] = k[i];
+    stage(m, m->x, k, m->half, xt);
+    deriv(m, xt, &in, k);
+    for (int i = 0; i < QS_PAPER_NX; i++)
+        acc[i] += 2 * k[i];
+    stage(m, m->x, k, m->half, xt);
+    deriv(m, xt, &in, k);
+    for (int i = 0; i < QS_PAPER_NX; i++)
+        acc[i] += 2 * k[i];
+    stage(m, m->x, k, m->full, xt);
+    deriv(m, xt, &in, k);
+    for (int i = 0; i < QS_PAPER_NX; i++) {
+        acc[i] += k[i];
+        const int g = group_of[i];
+        const qs_q_k c = m->sixth[g];
+        /* T = acc c + rem; d = round(T / 2^s); rem = T - d 2^s, |rem| <= 2^(s-1) (s > 32:
+           qs_paper_q_init), carried. In 32-bit halves as wmul's. */
+        q_wide t = wmul(acc[i], c.m);
+        const int64_t r = m->rem[i];
+        const uint64_t lo = (uint64_t)t.lo + ((uint64_t)r & 0xffffffffu);
+        t.hi += (r >> 32) + (int64_t)(lo >> 32);
+        t.lo = (uint32_t)(lo & 0xffffffffu);
+        const int64_t d = wshr(t, c.s);
+        m->rem[i] = (t.hi - d * ((int64_t)1 << (c.s - 32))) * ((int64_t)1 << 32) + t.lo;
+        m->x[i] = advance(g, m->x[i], d, &m->status);
+    }
+    m->steps++;
+    if (m->status.saturated && m->saturated_step == 0)
+        m->saturated_step = m->steps;
+}
