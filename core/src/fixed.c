@@ -19,39 +19,6 @@ static inline int64_t qs_q_asr64_(int64_t x, unsigned s)
     return x < 0 ? ~(~x >> s) : x >> s;
 }
 
-static inline void qs_q_flag_(qs_q_status *st, uint32_t bits)
-{
-    st->saturated |= QS_Q_ST_ANY | bits;
-}
-
-/* x clamped to [-INT32_MAX, INT32_MAX], flagging kind on a clamp. */
-static inline int32_t qs_q_clamp_(int64_t x, uint32_t kind, qs_q_status *st)
-{
-    if (x > INT32_MAX) {
-        qs_q_flag_(st, kind);
-        return INT32_MAX;
-    }
-    if (x < -(int64_t)INT32_MAX) {
-        qs_q_flag_(st, kind);
-        return -INT32_MAX;
-    }
-    return (int32_t)x;
-}
-
-int32_t qs_q_sat32(int64_t x, qs_q_status *st)
-{
-    return qs_q_clamp_(x, QS_Q_ST_ADD, st);
-}
-
-int32_t qs_q_add(int32_t a, int32_t b, qs_q_status *st)
-{
-    return qs_q_clamp_((int64_t)a + b, QS_Q_ST_ADD, st);
-}
-
-int32_t qs_q_sub(int32_t a, int32_t b, qs_q_status *st)
-{
-    return qs_q_clamp_((int64_t)a - b, QS_Q_ST_ADD, st);
-}
 
 int32_t qs_q_mul(int32_t a, int32_t b, unsigned shift, qs_q_status *st)
 {

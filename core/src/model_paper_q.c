@@ -42,7 +42,9 @@ static qs_q_k konst(double v)
 
 /*
  * 64 x 32-bit products without 128-bit arithmetic (Cortex-M has none): a m as
- * hi 2^32 + lo, from a's two 32-bit halves; then its rounding shifts.
+ * hi 2^32 + lo, from a's two 32-bit halves; then its rounding shifts. A right shift of a
+ * negative value is taken to be arithmetic (implementation-defined in C11; GCC and Clang
+ * define it so, on every target here).
  */
 typedef struct q_wide {
     int64_t hi;  /* floor(a m / 2^32) */
@@ -199,10 +201,11 @@ static void deriv(const qs_paper_q *m, const int32_t *x, const q_rotors *in, int
 {
     /* The mixer: U_k / (M, I) = sum_j a_kj r_j^2, r = omega / 4096 (Q0.31: omega's
        Q12.19 bits); rows shifted to Q40. */
-    int64_t sq[QS_ROTOR_COUNT], w = 0;
+    int32_t sq[QS_ROTOR_COUNT]; /* < 2^31: each 32 x 32 -> 64 multiply-accumulate below */
+    int64_t w = 0;
     for (int j = 0; j < QS_ROTOR_COUNT; j++) {
         const int64_t om = x[QS_PAPER_OMEGA1 + j];
-        sq[j] = (om * om + ((int64_t)1 << 30)) >> 31;
+        sq[j] = (int32_t)((om * om + ((int64_t)1 << 30)) >> 31);
         w += m->spin[j] * om;
     }
     int64_t u[4];
@@ -285,15 +288,20 @@ static QS_ALWAYS_INLINE int64_t mulk32(int64_t a, qs_q_k k)
     return ((int64_t)(int32_t)a * k.m + ((int64_t)1 << (k.s - 1))) >> k.s;
 }
 
-/* x + c k per state; the positions' and angles' k are states (int32): the short product. */
+/* x + c k per state, by groups (the state's order pairs x, vx ... phi, dphi ...); the
+   positions' and angles' k are states (int32): the short product. */
 static void stage(qs_paper_q *m, const int32_t *x, const int64_t *k, const qs_q_k *c,
                   int32_t *xt)
 {
-    for (int i = 0; i < QS_PAPER_NX; i++) {
-        const int g = group_of[i];
-        const int64_t d = g == G_POS || g == G_ANGLE ? mulk32(k[i], c[g]) : mulk(k[i], c[g], 0);
-        xt[i] = advance(g, x[i], d, &m->status);
+    qs_q_status *st = &m->status;
+    for (int i = 0; i < 6; i += 2) {
+        xt[i] = qs_q_sat32(x[i] + mulk32(k[i], c[G_POS]), st);
+        xt[i + 1] = qs_q_sat32(x[i + 1] + mulk(k[i + 1], c[G_VEL], 0), st);
+        xt[6 + i] = (int32_t)((uint32_t)x[6 + i] + (uint32_t)mulk32(k[6 + i], c[G_ANGLE]));
+        xt[7 + i] = qs_q_sat32(x[7 + i] + mulk(k[7 + i], c[G_RATE], 0), st);
     }
+    for (int i = QS_PAPER_OMEGA1; i < QS_PAPER_NX; i++)
+        xt[i] = qs_q_sat32(x[i] + mulk(k[i], c[G_OMEGA], 0), st);
 }
 
 /*

@@ -51,13 +51,44 @@ typedef struct qs_q_status {
 #define QS_Q_ST_DOMAIN UINT32_C(0x10) /* an input outside the domain: sqrt of x < 0,
                                          NaN, recip of 0, shift/frac_bits too large */
 
+static inline void qs_q_flag_(qs_q_status *st, uint32_t bits)
+{
+    st->saturated |= QS_Q_ST_ANY | bits;
+}
+
+/* x clamped to [-INT32_MAX, INT32_MAX], flagging kind on a clamp. Inline, with the three
+   below: a model's step saturates every state it advances (a call each cost the paper
+   model a tenth of its step on a Cortex-M3). */
+static inline int32_t qs_q_clamp_(int64_t x, uint32_t kind, qs_q_status *st)
+{
+    if (x > INT32_MAX) {
+        qs_q_flag_(st, kind);
+        return INT32_MAX;
+    }
+    if (x < -(int64_t)INT32_MAX) {
+        qs_q_flag_(st, kind);
+        return -INT32_MAX;
+    }
+    return (int32_t)x;
+}
+
 /* x clamped to [-INT32_MAX, INT32_MAX] (QS_Q_ST_ADD on a clamp; INT32_MIN is clamped). */
-int32_t qs_q_sat32(int64_t x, qs_q_status *st);
+static inline int32_t qs_q_sat32(int64_t x, qs_q_status *st)
+{
+    return qs_q_clamp_(x, QS_Q_ST_ADD, st);
+}
 
 /* a + b and a - b, exact when in range, else clamped as qs_q_sat32 (QS_Q_ST_ADD). Any
    inputs, INT32_MIN included. Same Q format in and out. */
-int32_t qs_q_add(int32_t a, int32_t b, qs_q_status *st);
-int32_t qs_q_sub(int32_t a, int32_t b, qs_q_status *st);
+static inline int32_t qs_q_add(int32_t a, int32_t b, qs_q_status *st)
+{
+    return qs_q_clamp_((int64_t)a + b, QS_Q_ST_ADD, st);
+}
+
+static inline int32_t qs_q_sub(int32_t a, int32_t b, qs_q_status *st)
+{
+    return qs_q_clamp_((int64_t)a - b, QS_Q_ST_ADD, st);
+}
 
 /*
  * a b 2^-shift rounded half up: floor((a b + 2^(shift-1)) / 2^shift), from the exact
