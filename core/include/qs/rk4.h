@@ -50,11 +50,7 @@ qs_err qs_rk4_init(qs_rk4 *ws, qs_scalar h_s);
  * counter and address arithmetic cost as much as the sums; false keeps it rolled (compact,
  * any n).
  */
-#if defined(__GNUC__) && !defined(__clang__)
-#define QS_UNROLL_STATES_ _Pragma("GCC unroll 17")
-#else
-#define QS_UNROLL_STATES_
-#endif
+#define QS_UNROLL_STATES_ QS_UNROLL(17)
 #define QS_RK4_LOOP_(unroll, body)                 \
     do {                                           \
         if (unroll) {                              \

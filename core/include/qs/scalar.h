@@ -40,6 +40,16 @@ typedef double qs_scalar;
 #define QS_ALWAYS_INLINE inline
 #endif
 
+/* Unroll the loop that follows in full (n: its constant trip count), even at -O2 and -Os,
+   where GCC keeps short loops rolled: in a step, a rolled loop's counter and addressing
+   cost as much as its body, and its arrays stay in memory. Other compilers: a no-op. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define QS_PRAGMA_(x) _Pragma(#x)
+#define QS_UNROLL(n) QS_PRAGMA_(GCC unroll n)
+#else
+#define QS_UNROLL(n)
+#endif
+
 /* A constant in the scalar type: QS_K(0.5). Folded at compile time. */
 #define QS_K(x) ((qs_scalar)(x))
 
