@@ -100,6 +100,13 @@ qs_err qs_mixer_init(qs_mixer *m, const qs_frame *f);
  */
 qs_err qs_mixer_init_gains(qs_mixer *m, const qs_frame *f, const qs_scalar gain[QS_ROTOR_COUNT]);
 
+/* U_k (row k of the mix) from the squared rotor speeds sq = W. */
+static inline qs_scalar qs_mixer_row(const qs_mixer *m, int k, const qs_scalar sq[QS_ROTOR_COUNT])
+{
+    const qs_scalar *c = m->coef[k];
+    return m->scale[k] * (c[0] * sq[0] + c[1] * sq[1] + c[2] * sq[2] + c[3] * sq[3]);
+}
+
 /* U1..U4 (N, N m, N m, N m) and w (rad/s) from rotor speeds omega_rad_s[4]. */
 static inline void qs_mixer_apply(const qs_mixer *m, const qs_scalar omega_rad_s[QS_ROTOR_COUNT],
                                   qs_scalar u[4], qs_scalar *w_rad_s)
@@ -108,10 +115,8 @@ static inline void qs_mixer_apply(const qs_mixer *m, const qs_scalar omega_rad_s
     const qs_scalar sq[QS_ROTOR_COUNT] = {
         omega_rad_s[0] * omega_rad_s[0], omega_rad_s[1] * omega_rad_s[1],
         omega_rad_s[2] * omega_rad_s[2], omega_rad_s[3] * omega_rad_s[3] };
-    for (int k = 0; k < 4; k++) {
-        const qs_scalar *c = m->coef[k];
-        u[k] = m->scale[k] * (c[0] * sq[0] + c[1] * sq[1] + c[2] * sq[2] + c[3] * sq[3]);
-    }
+    for (int k = 0; k < 4; k++)
+        u[k] = qs_mixer_row(m, k, sq);
     *w_rad_s = m->spin[0] * omega_rad_s[0] + m->spin[1] * omega_rad_s[1] +
                m->spin[2] * omega_rad_s[2] + m->spin[3] * omega_rad_s[3];
 }
