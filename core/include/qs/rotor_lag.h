@@ -38,19 +38,23 @@ qs_err qs_rotor_lag_init(qs_rotor_lag *lag, const qs_params *p);
 
 /*
  * Before a step: choose each rotor's rate and snap ideal rotors to their command.
- * omega_rad_s (the state's rotor speeds) may be written.
+ * omega_rad_s (the state's rotor speeds) may be written. The lag's fields are read once:
+ * the stores below are scalars that may alias them (a compiler would reload them per rotor).
  */
 static inline void qs_rotor_lag_prepare(const qs_rotor_lag *lag, qs_scalar omega_rad_s[QS_ROTOR_COUNT],
                                         const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT],
                                         qs_rotor_input *in)
 {
+    const qs_scalar rate_up = lag->inv_tau_up_1_s, rate_down = lag->inv_tau_down_1_s;
+    const bool ideal_up = lag->ideal_up, ideal_down = lag->ideal_down;
+    QS_UNROLL(4)
     for (int i = 0; i < QS_ROTOR_COUNT; i++) {
         const qs_scalar cmd = omega_cmd_rad_s[i];
         const bool up = cmd > omega_rad_s[i];
         in->omega_cmd_rad_s[i] = cmd;
-        if (up ? lag->ideal_up : lag->ideal_down)
+        in->rate_1_s[i] = up ? rate_up : rate_down;
+        if (up ? ideal_up : ideal_down)
             omega_rad_s[i] = cmd;
-        in->rate_1_s[i] = up ? lag->inv_tau_up_1_s : lag->inv_tau_down_1_s;
     }
 }
 
