@@ -284,19 +284,21 @@ static void aero_body(const qs_rigid_model *m, const qs_scalar *x, const qs_scal
 }
 
 /*
- * What a stage's extras read besides its state: the contact's anchors (may be NULL) and the
- * rotor speeds (the steady step's stages copy the 13 body states, not the rotors). One
- * pointer for both, so the four inlined stages spend one register on it.
+ * What a stage sees of the rotors: U1..U4 (N, N m), h = sum s_i J_i Omega_i (their angular
+ * momentum along body z, N m s), dh = its time derivative (N m), and the rotor speeds
+ * (for the aerodynamics).
  */
-typedef struct stage_in {
-    const qs_rigid_contact *c;
+typedef struct stage_rotors {
+    qs_scalar u[4], h, dh;
     const qs_scalar *omega;
-} stage_in;
+} stage_rotors;
 
 /* Aerodynamics, ground contact and rotational damping, added to the acceleration a (world)
-   and the torque tau (body). Out of line: most steps need none of it. */
-static void rigid_extras(const qs_rigid_model *m, const stage_in *in, const qs_scalar *x,
-                         bool contact, qs_scalar a[3], qs_scalar tau[3])
+   and the torque tau (body); c: the contact's anchors (may be NULL), omega: the stage's
+   rotor speeds. Out of line: most steps need none of it. */
+static void rigid_extras(const qs_rigid_model *m, const qs_rigid_contact *c,
+                         const qs_scalar *omega, const qs_scalar *x, bool contact,
+                         qs_scalar a[3], qs_scalar tau[3])
 {
     const bool aero = m->has_air || m->has_ge;
     if (aero || contact) {
@@ -304,13 +306,13 @@ static void rigid_extras(const qs_rigid_model *m, const stage_in *in, const qs_s
         qs_quat_to_matrix(&x[QS_RIGID_QW], rm);
         if (aero) {
             qs_scalar ab[3] = { 0, 0, 0 };
-            aero_body(m, x, in->omega, rm, ab, tau);
+            aero_body(m, x, omega, rm, ab, tau);
             for (int i = 0; i < 3; i++)
                 a[i] += rm[i][0] * ab[0] + rm[i][1] * ab[1] + rm[i][2] * ab[2];
         }
         if (contact) {
             qs_scalar f_w[3] = { 0, 0, 0 };
-            ground_wrench(m, in->c, x, rm, f_w, tau);
+            ground_wrench(m, c, x, rm, f_w, tau);
             for (int i = 0; i < 3; i++)
                 a[i] += f_w[i] * m->inv_mass_1_kg;
         }
@@ -338,15 +340,12 @@ static __attribute__((noinline)) void euler_full(const qs_rigid_model *m, const 
         dw[i] = iv[i][0] * c[0] + iv[i][1] * c[1] + iv[i][2] * c[2];
 }
 
-/*
- * The 13 body derivatives. in: the contact's anchors and the rotor speeds, u = U1..U4
- * (N, N m), h = sum s_i J_i Omega_i (the rotors' angular momentum along body z, N m s),
- * dh = its time derivative (N m).
- */
-static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m, const stage_in *in,
-                                        const qs_scalar *restrict x, const qs_scalar u[4],
-                                        qs_scalar h, qs_scalar dh, qs_scalar *restrict dxdt)
+/* The 13 body derivatives at x with the rotors rot; c: the contact's anchors (may be NULL). */
+static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m,
+                                        const qs_rigid_contact *c, const stage_rotors *rot,
+                                        const qs_scalar *restrict x, qs_scalar *restrict dxdt)
 {
+    const qs_scalar *const u = rot->u, h = rot->h, dh = rot->dh;
     const qs_scalar qw = x[QS_RIGID_QW], qx = x[QS_RIGID_QX], qy = x[QS_RIGID_QY],
                     qz = x[QS_RIGID_QZ];
     const qs_scalar p = x[QS_RIGID_P], q = x[QS_RIGID_Q], r = x[QS_RIGID_R];
@@ -373,8 +372,23 @@ static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m, const 
                                 qs_abs(r21) * m->gear_m[0][1] + r22 * m->gear_m[0][2];
         contact = z_low < 0;
     }
-    if (contact || m->has_extras)
-        rigid_extras(m, in, x, contact, a, tau);
+    if (contact || m->has_extras) {
+        /* Through copies: handing the stage's own arrays to a call would keep them in
+           memory at every stage, extras or not. */
+        qs_scalar xc[QS_RIGID_OMEGA1], ac[3], tc[3];
+        QS_UNROLL_STATES_
+        for (int i = 0; i < QS_RIGID_OMEGA1; i++)
+            xc[i] = x[i];
+        for (int i = 0; i < 3; i++) {
+            ac[i] = a[i];
+            tc[i] = tau[i];
+        }
+        rigid_extras(m, c, rot->omega, xc, contact, ac, tc);
+        for (int i = 0; i < 3; i++) {
+            a[i] = ac[i];
+            tau[i] = tc[i];
+        }
+    }
 
     dxdt[QS_RIGID_X] = x[QS_RIGID_VX];
     dxdt[QS_RIGID_Y] = x[QS_RIGID_VY];
@@ -393,7 +407,12 @@ static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m, const 
         dxdt[QS_RIGID_Q] = tau[1] * m->euler.inv_iy + m->euler.ky * r * p;
         dxdt[QS_RIGID_R] = tau[2] * m->euler.inv_iz + m->euler.kz * p * q;
     } else {
-        euler_full(m, &x[QS_RIGID_P], tau, &dxdt[QS_RIGID_P]);
+        const qs_scalar wc[3] = { p, q, r }, tc[3] = { tau[0], tau[1], tau[2] };
+        qs_scalar dw[3];
+        euler_full(m, wc, tc, dw);
+        dxdt[QS_RIGID_P] = dw[0];
+        dxdt[QS_RIGID_Q] = dw[1];
+        dxdt[QS_RIGID_R] = dw[2];
     }
 }
 
@@ -432,75 +451,131 @@ static qs_scalar spin_sum(const qs_rigid_model *m, const qs_scalar *omega)
 void qs_rigid_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
                     const qs_rotor_input *in, qs_scalar dxdt[QS_RIGID_NX])
 {
-    qs_scalar u[4], w;
-    qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
-    const qs_scalar dh = rigid_rotors(m, x, in, dxdt);
-    const stage_in in_stage = { NULL, &x[QS_RIGID_OMEGA1] };
-    rigid_body(m, &in_stage, x, u, momentum(m, &x[QS_RIGID_OMEGA1], w), dh, dxdt);
+    stage_rotors rot;
+    qs_scalar w;
+    qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], rot.u, &w);
+    rot.h = momentum(m, &x[QS_RIGID_OMEGA1], w);
+    rot.dh = rigid_rotors(m, x, in, dxdt);
+    rot.omega = &x[QS_RIGID_OMEGA1];
+    rigid_body(m, NULL, &rot, x, dxdt);
 }
 
 void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
                          const qs_scalar u[4], qs_scalar w_rad_s,
                          qs_scalar dxdt[QS_RIGID_OMEGA1])
 {
-    const stage_in in = { NULL, &x[QS_RIGID_OMEGA1] };
-    rigid_body(m, &in, x, u, m->jr_kg_m2 * w_rad_s, 0, dxdt);
+    const stage_rotors rot = { { u[0], u[1], u[2], u[3] }, m->jr_kg_m2 * w_rad_s, 0,
+                               &x[QS_RIGID_OMEGA1] };
+    rigid_body(m, NULL, &rot, x, dxdt);
 }
 
 /*
- * The steady step (rotors at their command: 13 states, U and w the step's): the four stages
- * inlined with their sums unrolled; the stage values in locals, which the compiler keeps
- * largely in registers.
+ * The 13 body states through the four stages, their sums unrolled and the stage values in
+ * locals, which the compiler keeps largely in registers; stage s sees the rotors
+ * rot[s * stride] (steady: stride 0, the step's rotors at every stage).
  */
-static __attribute__((noinline)) qs_scalar rigid_step_steady(const qs_rigid_model *m,
-                                                             const qs_rigid_contact *c,
-                                                             const qs_rk4 *ws, qs_scalar *x)
+static __attribute__((noinline)) qs_scalar rigid_step_body(const qs_rigid_model *m,
+                                                           const qs_rigid_contact *c,
+                                                           const qs_rk4 *ws, qs_scalar *x,
+                                                           const stage_rotors *rot,
+                                                           size_t stride)
 {
     const size_t n = QS_RIGID_OMEGA1;
     qs_scalar acc[QS_RIGID_OMEGA1], k[QS_RIGID_OMEGA1], xt[QS_RIGID_OMEGA1];
-    qs_scalar u[4], w;
-    qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], u, &w);
-    const qs_scalar h = momentum(m, &x[QS_RIGID_OMEGA1], w);
-    /* The rotor speeds are held over the step: every stage's aerodynamics reads x's. */
-    const stage_in in = { c, &x[QS_RIGID_OMEGA1] };
-    rigid_body(m, &in, x, u, h, 0, k);
+    rigid_body(m, c, rot, x, k);
     qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, true);
-    rigid_body(m, &in, xt, u, h, 0, k);
+    rigid_body(m, c, &rot[stride], xt, k);
     qs_rk4_next(acc, xt, x, k, ws->half_h_s, n, true);
-    rigid_body(m, &in, xt, u, h, 0, k);
+    rigid_body(m, c, &rot[2 * stride], xt, k);
     qs_rk4_next(acc, xt, x, k, ws->h_s, n, true);
-    rigid_body(m, &in, xt, u, h, 0, k);
+    rigid_body(m, c, &rot[3 * stride], xt, k);
     return qs_rk4_last(x, acc, k, ws->sixth_h_s, n, true);
 }
 
 /*
- * The motor-lag step (17 states): the four stages as a loop around one inlined body, sums
- * rolled. Compact, for the rarer case; and no stage call nests its frame under the step's
- * (the deepest stack of a step is this path's).
+ * The motor-lag step (17 states), RK4 of qs/rk4.h term for term. The rotors' lag does not
+ * depend on the body, so their four stages come first (each rotor's in registers), then
+ * each stage's U, h and dh/dt, then the body's 13 states as in the steady step.
  */
 static __attribute__((noinline)) qs_scalar rigid_step_lag(const qs_rigid_model *m,
                                                           const qs_rigid_contact *c,
                                                           const qs_rk4 *ws, qs_scalar *x,
-                                                          const qs_rotor_input *in)
+                                                          const qs_scalar *omega_cmd_rad_s,
+                                                          const qs_scalar *rate_1_s)
 {
-    const size_t n = QS_RIGID_NX;
-    qs_scalar acc[QS_RIGID_NX], k[QS_RIGID_NX], xt[QS_RIGID_NX];
-    qs_scalar sum = 0;
-    for (int s = 0; s < 4; s++) {
-        const qs_scalar *xs = s == 0 ? x : xt;
-        qs_scalar u[4], w;
-        qs_mixer_apply(&m->mixer, &xs[QS_RIGID_OMEGA1], u, &w);
-        const qs_scalar dh = rigid_rotors(m, xs, in, k);
-        const stage_in si = { c, &xs[QS_RIGID_OMEGA1] };
-        rigid_body(m, &si, xs, u, momentum(m, &xs[QS_RIGID_OMEGA1], w), dh, k);
-        if (s == 0)
-            qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, false);
-        else if (s < 3)
-            qs_rk4_next(acc, xt, x, k, s == 1 ? ws->half_h_s : ws->h_s, n, false);
-        else
-            sum = qs_rk4_last(x, acc, k, ws->sixth_h_s, n, false);
+    qs_scalar om[4][QS_ROTOR_COUNT], kr[4][QS_ROTOR_COUNT]; /* each stage's Omega, dOmega/dt */
+    qs_scalar *const omega = &x[QS_RIGID_OMEGA1];
+    const qs_scalar h2 = ws->half_h_s, h1 = ws->h_s, h6 = ws->sixth_h_s;
+    /* The inputs read before the state is written: the commands may be its own speeds. */
+    qs_scalar cmds[QS_ROTOR_COUNT], rates[QS_ROTOR_COUNT];
+    QS_UNROLL(4)
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        cmds[i] = omega_cmd_rad_s[i];
+        rates[i] = rate_1_s[i];
     }
+    QS_UNROLL(4)
+    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
+        /* dOmega/dt = (cmd - Omega) rate: k1 at Omega, k2 at Omega + h/2 k1, k3 at
+           Omega + h/2 k2, k4 at Omega + h k3 */
+        const qs_scalar cmd = cmds[i], rate = rates[i];
+        const qs_scalar w1 = omega[i], k1 = (cmd - w1) * rate;
+        const qs_scalar w2 = w1 + h2 * k1, k2 = (cmd - w2) * rate;
+        const qs_scalar w3 = w1 + h2 * k2, k3 = (cmd - w3) * rate;
+        const qs_scalar w4 = w1 + h1 * k3, k4 = (cmd - w4) * rate;
+        om[0][i] = w1;
+        om[1][i] = w2;
+        om[2][i] = w3;
+        om[3][i] = w4;
+        kr[0][i] = k1;
+        kr[1][i] = k2;
+        kr[2][i] = k3;
+        kr[3][i] = k4;
+        /* Omega += h/6 ((k1 + 2 k2 + 2 k3) + k4), summed as qs_rk4_first/next/last do */
+        omega[i] = w1 + h6 * (((k1 + QS_K(2.0) * k2) + QS_K(2.0) * k3) + k4);
+    }
+    /* h = jr sum c_i Omega_i and dh/dt = jr sum c_i dOmega_i/dt, as momentum() and
+       rigid_rotors() give them: equal rotors c_i = s_i and jr = J (w as the mixer gives
+       it), else c_i = s_i J_i and jr = 1 (exact). */
+    const qs_scalar *const cw = m->jr_equal ? m->mixer.spin : m->jr_spin_kg_m2;
+    const qs_scalar jr = m->jr_equal ? m->jr_kg_m2 : QS_K(1.0);
+    stage_rotors sr[4];
+    qs_scalar sq[4][QS_ROTOR_COUNT]; /* W = Omega^2 */
+    QS_UNROLL(4)
+    for (int s = 0; s < 4; s++) {
+        const qs_scalar *const o = om[s], *const k = kr[s];
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            sq[s][i] = o[i] * o[i];
+        sr[s].h = jr * (cw[0] * o[0] + cw[1] * o[1] + cw[2] * o[2] + cw[3] * o[3]);
+        sr[s].dh =
+            jr * ((((QS_K(0.0) + cw[0] * k[0]) + cw[1] * k[1]) + cw[2] * k[2]) + cw[3] * k[3]);
+        sr[s].omega = om[s];
+    }
+    /* U row by row (a rolled loop: compact, and each row's coefficients loaded once) */
+    for (int r = 0; r < 4; r++) {
+        QS_UNROLL(4)
+        for (int s = 0; s < 4; s++)
+            sr[s].u[r] = qs_mixer_row(&m->mixer, r, sq[s]);
+    }
+    /* The guard's sum in state order: the body's, then the rotors'. */
+    qs_scalar sum = rigid_step_body(m, c, ws, x, sr, 1);
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        sum += qs_abs(omega[i]);
     return sum;
+}
+
+/* The steady step (rotors at their command: 13 states, U and h the step's, dh/dt = 0). */
+static QS_ALWAYS_INLINE qs_scalar rigid_step_steady(const qs_rigid_model *m,
+                                                    const qs_rigid_contact *c,
+                                                    const qs_rk4 *ws, qs_scalar *x)
+{
+    stage_rotors rot;
+    qs_scalar w;
+    qs_mixer_apply(&m->mixer, &x[QS_RIGID_OMEGA1], rot.u, &w);
+    rot.h = momentum(m, &x[QS_RIGID_OMEGA1], w);
+    rot.dh = 0;
+    /* The rotor speeds are held over the step: every stage's aerodynamics reads x's. */
+    rot.omega = &x[QS_RIGID_OMEGA1];
+    return rigid_step_body(m, c, ws, x, &rot, 0);
 }
 
 /*
@@ -527,11 +602,15 @@ static QS_ALWAYS_INLINE qs_scalar rigid_step(const qs_rigid_model *m, qs_rigid_c
         }
     }
     bool steady = true;
+    QS_UNROLL(4)
     for (int i = 0; i < QS_ROTOR_COUNT; i++)
         steady = steady && (in.rate_1_s[i] == 0 || omega[i] == in.omega_cmd_rad_s[i]);
-    /* Two specialised copies: constant n lets the compiler unroll the stage sums. */
+    /* The rates apart: with in itself not handed on, its copy of the commands is not
+       stored. */
+    const qs_scalar rate[QS_ROTOR_COUNT] = { in.rate_1_s[0], in.rate_1_s[1], in.rate_1_s[2],
+                                             in.rate_1_s[3] };
     const qs_scalar sum = steady ? rigid_step_steady(m, c, ws, x)
-                                 : rigid_step_lag(m, c, ws, x, &in);
+                                 : rigid_step_lag(m, c, ws, x, omega_cmd_rad_s, rate);
 
     /* |q| back to 1: one Newton step of 1/sqrt(|q|^2), see the header. */
     qs_scalar *const qv = &x[QS_RIGID_QW];
