@@ -505,57 +505,23 @@ static __attribute__((noinline)) qs_scalar rigid_step_lag(const qs_rigid_model *
 {
     qs_scalar om[4][QS_ROTOR_COUNT], kr[4][QS_ROTOR_COUNT]; /* each stage's Omega, dOmega/dt */
     qs_scalar *const omega = &x[QS_RIGID_OMEGA1];
-    const qs_scalar h2 = ws->half_h_s, h1 = ws->h_s, h6 = ws->sixth_h_s;
-    /* The inputs read before the state is written: the commands may be its own speeds. */
-    qs_scalar cmds[QS_ROTOR_COUNT], rates[QS_ROTOR_COUNT];
-    QS_UNROLL(4)
-    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
-        cmds[i] = omega_cmd_rad_s[i];
-        rates[i] = rate_1_s[i];
-    }
-    QS_UNROLL(4)
-    for (int i = 0; i < QS_ROTOR_COUNT; i++) {
-        /* dOmega/dt = (cmd - Omega) rate: k1 at Omega, k2 at Omega + h/2 k1, k3 at
-           Omega + h/2 k2, k4 at Omega + h k3 */
-        const qs_scalar cmd = cmds[i], rate = rates[i];
-        const qs_scalar w1 = omega[i], k1 = (cmd - w1) * rate;
-        const qs_scalar w2 = w1 + h2 * k1, k2 = (cmd - w2) * rate;
-        const qs_scalar w3 = w1 + h2 * k2, k3 = (cmd - w3) * rate;
-        const qs_scalar w4 = w1 + h1 * k3, k4 = (cmd - w4) * rate;
-        om[0][i] = w1;
-        om[1][i] = w2;
-        om[2][i] = w3;
-        om[3][i] = w4;
-        kr[0][i] = k1;
-        kr[1][i] = k2;
-        kr[2][i] = k3;
-        kr[3][i] = k4;
-        /* Omega += h/6 ((k1 + 2 k2 + 2 k3) + k4), summed as qs_rk4_first/next/last do */
-        omega[i] = w1 + h6 * (((k1 + QS_K(2.0) * k2) + QS_K(2.0) * k3) + k4);
-    }
+    qs_rotor_lag_rk4(ws, omega, omega_cmd_rad_s, rate_1_s, om, kr);
     /* h = jr sum c_i Omega_i and dh/dt = jr sum c_i dOmega_i/dt, as momentum() and
        rigid_rotors() give them: equal rotors c_i = s_i and jr = J (w as the mixer gives
        it), else c_i = s_i J_i and jr = 1 (exact). */
     const qs_scalar *const cw = m->jr_equal ? m->mixer.spin : m->jr_spin_kg_m2;
     const qs_scalar jr = m->jr_equal ? m->jr_kg_m2 : QS_K(1.0);
     stage_rotors sr[4];
-    qs_scalar sq[4][QS_ROTOR_COUNT]; /* W = Omega^2 */
     QS_UNROLL(4)
     for (int s = 0; s < 4; s++) {
         const qs_scalar *const o = om[s], *const k = kr[s];
-        for (int i = 0; i < QS_ROTOR_COUNT; i++)
-            sq[s][i] = o[i] * o[i];
         sr[s].h = jr * (cw[0] * o[0] + cw[1] * o[1] + cw[2] * o[2] + cw[3] * o[3]);
         sr[s].dh =
             jr * ((((QS_K(0.0) + cw[0] * k[0]) + cw[1] * k[1]) + cw[2] * k[2]) + cw[3] * k[3]);
         sr[s].omega = om[s];
     }
-    /* U row by row (a rolled loop: compact, and each row's coefficients loaded once) */
-    for (int r = 0; r < 4; r++) {
-        QS_UNROLL(4)
-        for (int s = 0; s < 4; s++)
-            sr[s].u[r] = qs_mixer_row(&m->mixer, r, sq[s]);
-    }
+    qs_mixer_apply_stages(&m->mixer, (const qs_scalar(*)[QS_ROTOR_COUNT])om,
+                          (qs_scalar *const[4]){ sr[0].u, sr[1].u, sr[2].u, sr[3].u });
     /* The guard's sum in state order: the body's, then the rotors'. */
     qs_scalar sum = rigid_step_body(m, c, ws, x, sr, 1);
     for (int i = 0; i < QS_ROTOR_COUNT; i++)

@@ -121,4 +121,26 @@ static inline void qs_mixer_apply(const qs_mixer *m, const qs_scalar omega_rad_s
                m->spin[2] * omega_rad_s[2] + m->spin[3] * omega_rad_s[3];
 }
 
+/*
+ * U1..U4 at four sets of rotor speeds (a step's RK4 stages) into u[s]: qs_mixer_apply's
+ * sums, taken row by row (a rolled loop: compact, and a row's coefficients loaded once for
+ * the four sets).
+ */
+static QS_ALWAYS_INLINE void qs_mixer_apply_stages(const qs_mixer *m,
+                                                   const qs_scalar omega_rad_s[4][QS_ROTOR_COUNT],
+                                                   qs_scalar *const u[4])
+{
+    qs_scalar sq[4][QS_ROTOR_COUNT];
+    QS_UNROLL(4)
+    for (int s = 0; s < 4; s++) {
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            sq[s][i] = omega_rad_s[s][i] * omega_rad_s[s][i];
+    }
+    for (int k = 0; k < 4; k++) {
+        QS_UNROLL(4)
+        for (int s = 0; s < 4; s++)
+            u[s][k] = qs_mixer_row(m, k, sq[s]);
+    }
+}
+
 #endif /* QS_MIXER_H */
