@@ -119,89 +119,76 @@ static inline void stage_trig(const qs_scalar *x0, const paper_trig *t0, qs_scal
                    &t->c_theta);
 }
 
+/* What a stage sees of the rotors: U1..U4 (N, N m) and w (rad/s). */
+typedef struct paper_mix {
+    qs_scalar u[4], w;
+} paper_mix;
+
 /*
- * k = f(xt) at a later stage with the rotors moving: xt's tilt angles are x's plus c times
- * the previous stage's rates (k on entry), so their sin/cos are shifted from t0. Out of
- * line: the lag path is the rarer one, and one copy keeps a firmware image small.
+ * k = f(xt) at a later stage: xt's tilt angles are x's plus c times the previous stage's
+ * rates (k on entry), so their sin/cos are shifted from t0.
  */
-static __attribute__((noinline)) void paper_stage_lag(const qs_paper_model *m,
-                                                      const qs_scalar *x, const qs_scalar *xt,
-                                                      const paper_trig *t0, qs_scalar c,
-                                                      const qs_rotor_input *in, qs_scalar *k)
+static QS_ALWAYS_INLINE void paper_stage(const qs_paper_model *m, const qs_scalar *x,
+                                         const qs_scalar *xt, const paper_trig *t0, qs_scalar c,
+                                         const paper_mix *mix, qs_scalar *k)
 {
     paper_trig t;
     stage_trig(x, t0, c * k[QS_PAPER_PHI], c * k[QS_PAPER_THETA], &t);
-    qs_scalar u[4], w;
-    qs_mixer_apply(&m->mixer, &xt[QS_PAPER_OMEGA1], u, &w);
-    paper_rotors(xt, in, k);
-    paper_body(m, xt, u, w, &t, k);
-}
-
-/* The same with the rotors steady: U and w are the step's. Inlined into the steady step. */
-static QS_ALWAYS_INLINE void paper_stage_steady(const qs_paper_model *m, const qs_scalar *x,
-                                                const qs_scalar *xt, const paper_trig *t0,
-                                                qs_scalar c, const qs_scalar u[4], qs_scalar w,
-                                                qs_scalar *k)
-{
-    paper_trig t;
-    stage_trig(x, t0, c * k[QS_PAPER_PHI], c * k[QS_PAPER_THETA], &t);
-    paper_body(m, xt, u, w, &t, k);
+    paper_body(m, xt, mix->u, mix->w, &t, k);
 }
 
 /*
- * The four stages; steady and n are constants at both call sites, so the stage sums unroll.
- * acc, k, xt: the caller's stage arrays of n entries (locals, not a buffer in ws: with the
- * steady step inlined the compiler keeps them in registers instead of storing every k).
+ * The 12 body states through the four stages (k1 at x, k2 at x + h/2 k1, k3 at
+ * x + h/2 k2, k4 at x + h k3), their sums unrolled; acc, k, xt: locals, which the compiler
+ * keeps in registers instead of storing every k. Stage s sees the rotors mix[s * stride]
+ * (steady: stride 0, the step's at every stage).
  */
-static QS_ALWAYS_INLINE qs_scalar paper_rk4(const qs_paper_model *m, const qs_rk4 *ws,
-                                            qs_scalar *x, const qs_rotor_input *in, bool steady,
-                                            size_t n, qs_scalar *acc, qs_scalar *k,
-                                            qs_scalar *xt)
+static __attribute__((noinline)) qs_scalar paper_step_body(const qs_paper_model *m,
+                                                           const qs_rk4 *ws, qs_scalar *x,
+                                                           const paper_mix *mix, size_t stride)
 {
-    qs_scalar u[4], w;
+    const size_t n = QS_PAPER_OMEGA1;
+    qs_scalar acc[QS_PAPER_OMEGA1], k[QS_PAPER_OMEGA1], xt[QS_PAPER_OMEGA1];
     paper_trig t0;
     qs_sincos(x[QS_PAPER_PHI], &t0.s_phi, &t0.c_phi);
     qs_sincos(x[QS_PAPER_THETA], &t0.s_theta, &t0.c_theta);
-
-    /* k1 at x */
-    qs_mixer_apply(&m->mixer, &x[QS_PAPER_OMEGA1], u, &w);
-    paper_body(m, x, u, w, &t0, k);
-    if (!steady)
-        paper_rotors(x, in, k);
-    qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, steady);
-    /* k2 at x + h/2 k1, k3 at x + h/2 k2, k4 at x + h k3 */
-    if (steady)
-        paper_stage_steady(m, x, xt, &t0, ws->half_h_s, u, w, k);
-    else
-        paper_stage_lag(m, x, xt, &t0, ws->half_h_s, in, k);
-    qs_rk4_next(acc, xt, x, k, ws->half_h_s, n, steady);
-    if (steady)
-        paper_stage_steady(m, x, xt, &t0, ws->half_h_s, u, w, k);
-    else
-        paper_stage_lag(m, x, xt, &t0, ws->half_h_s, in, k);
-    qs_rk4_next(acc, xt, x, k, ws->h_s, n, steady);
-    if (steady)
-        paper_stage_steady(m, x, xt, &t0, ws->h_s, u, w, k);
-    else
-        paper_stage_lag(m, x, xt, &t0, ws->h_s, in, k);
-    return qs_rk4_last(x, acc, k, ws->sixth_h_s, n, steady);
+    paper_body(m, x, mix->u, mix->w, &t0, k);
+    qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, true);
+    paper_stage(m, x, xt, &t0, ws->half_h_s, &mix[stride], k);
+    qs_rk4_next(acc, xt, x, k, ws->half_h_s, n, true);
+    paper_stage(m, x, xt, &t0, ws->half_h_s, &mix[2 * stride], k);
+    qs_rk4_next(acc, xt, x, k, ws->h_s, n, true);
+    paper_stage(m, x, xt, &t0, ws->h_s, &mix[3 * stride], k);
+    return qs_rk4_last(x, acc, k, ws->sixth_h_s, n, true);
 }
 
-/* The two specialisations, each its own function so that a step's stack is the larger of
-   their frames, not the sum. */
-static __attribute__((noinline)) qs_scalar paper_step_steady(const qs_paper_model *m,
-                                                             const qs_rk4 *ws, qs_scalar *x)
-{
-    qs_scalar acc[QS_PAPER_OMEGA1], k[QS_PAPER_OMEGA1], xt[QS_PAPER_OMEGA1];
-    return paper_rk4(m, ws, x, NULL, true, QS_PAPER_OMEGA1, acc, k, xt);
-}
-
+/*
+ * The motor-lag step (16 states), RK4 of qs/rk4.h term for term. The rotors' lag does not
+ * depend on the body, so their four stages come first (each rotor's in registers), then
+ * each stage's U and w, then the body's 12 states as in the steady step.
+ */
 static __attribute__((noinline)) qs_scalar paper_step_lag(const qs_paper_model *m,
                                                           const qs_rk4 *ws, qs_scalar *x,
-                                                          const qs_rotor_input *in)
+                                                          const qs_scalar *omega_cmd_rad_s,
+                                                          const qs_scalar *rate_1_s)
 {
-    qs_scalar acc[QS_PAPER_NX], k[QS_PAPER_NX], xt[QS_PAPER_NX];
-    return paper_rk4(m, ws, x, in, false, QS_PAPER_NX, acc, k, xt);
+    qs_scalar om[4][QS_ROTOR_COUNT], kr[4][QS_ROTOR_COUNT]; /* each stage's Omega, dOmega/dt */
+    qs_scalar *const omega = &x[QS_PAPER_OMEGA1];
+    qs_rotor_lag_rk4(ws, omega, omega_cmd_rad_s, rate_1_s, om, kr);
+    paper_mix mix[4];
+    const qs_scalar *const spin = m->mixer.spin;
+    QS_UNROLL(4)
+    for (int s = 0; s < 4; s++) {
+        const qs_scalar *const o = om[s];
+        mix[s].w = spin[0] * o[0] + spin[1] * o[1] + spin[2] * o[2] + spin[3] * o[3];
+    }
+    qs_mixer_apply_stages(&m->mixer, (const qs_scalar(*)[QS_ROTOR_COUNT])om,
+                          (qs_scalar *const[4]){ mix[0].u, mix[1].u, mix[2].u, mix[3].u });
+    /* The guard's sum in state order: the body's, then the rotors'. */
+    qs_scalar sum = paper_step_body(m, ws, x, mix, 1);
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        sum += qs_abs(omega[i]);
+    return sum;
 }
 
 /*
@@ -218,9 +205,19 @@ static QS_ALWAYS_INLINE qs_scalar paper_step(const qs_paper_model *m, const qs_r
     qs_rotor_input in;
     qs_rotor_lag_prepare(lag, &x[QS_PAPER_OMEGA1], omega_cmd_rad_s, &in);
     bool steady = true;
+    QS_UNROLL(4)
     for (int i = 0; i < QS_ROTOR_COUNT; i++)
         steady = steady && (in.rate_1_s[i] == 0 || x[QS_PAPER_OMEGA1 + i] == in.omega_cmd_rad_s[i]);
-    return steady ? paper_step_steady(m, ws, x) : paper_step_lag(m, ws, x, &in);
+    if (steady) {
+        paper_mix mix;
+        qs_mixer_apply(&m->mixer, &x[QS_PAPER_OMEGA1], mix.u, &mix.w);
+        return paper_step_body(m, ws, x, &mix, 0);
+    }
+    /* The rates apart: with in itself not handed on, its copy of the commands is not
+       stored. */
+    const qs_scalar rate[QS_ROTOR_COUNT] = { in.rate_1_s[0], in.rate_1_s[1], in.rate_1_s[2],
+                                             in.rate_1_s[3] };
+    return paper_step_lag(m, ws, x, omega_cmd_rad_s, rate);
 }
 
 qs_scalar qs_paper_step(const qs_paper_model *m, const qs_rotor_lag *lag, const qs_rk4 *ws,
