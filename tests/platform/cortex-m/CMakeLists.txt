@@ -41,8 +41,9 @@ endif()
 set(machine_cortex-m3 mps2-an385)
 set(machine_cortex-m4f mps2-an386)
 set(machine_cortex-m7 mps2-an500)
-# Instruction budgets per RK4 step (the issue's), "case=limit;..."; reported elsewhere.
-set(budget_cortex-m4f "paper=1000;rigid=1200")
+# Instruction budgets per RK4 step (the issue's), "case=limit;..." with the bench image's case
+# names; reported elsewhere. The motor-lag steps are what a flight controller always runs.
+set(budget_cortex-m4f "paper=1000;rigid=1200;paper-lag=1150;rigid-lag=1300")
 
 foreach(preset ${presets})
   set(bin ${CMAKE_BINARY_DIR}/cortex-m/${preset})
