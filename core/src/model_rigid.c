@@ -340,10 +340,15 @@ static __attribute__((noinline)) void euler_full(const qs_rigid_model *m, const 
         dw[i] = iv[i][0] * c[0] + iv[i][1] * c[1] + iv[i][2] * c[2];
 }
 
-/* The 13 body derivatives at x with the rotors rot; c: the contact's anchors (may be NULL). */
+/*
+ * The 13 body derivatives at x with the rotors rot; c: the contact's anchors (may be NULL).
+ * stage: x is a step's stage values (a constant at every call), which the rare calls below
+ * take a copy of, so that they can stay in registers; else x is an array as it is.
+ */
 static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m,
                                         const qs_rigid_contact *c, const stage_rotors *rot,
-                                        const qs_scalar *restrict x, qs_scalar *restrict dxdt)
+                                        const qs_scalar *restrict x, bool stage,
+                                        qs_scalar *restrict dxdt)
 {
     const qs_scalar *const u = rot->u, h = rot->h, dh = rot->dh;
     const qs_scalar qw = x[QS_RIGID_QW], qx = x[QS_RIGID_QX], qy = x[QS_RIGID_QY],
@@ -376,14 +381,16 @@ static QS_ALWAYS_INLINE void rigid_body(const qs_rigid_model *restrict m,
         /* Through copies: handing the stage's own arrays to a call would keep them in
            memory at every stage, extras or not. */
         qs_scalar xc[QS_RIGID_OMEGA1], ac[3], tc[3];
-        QS_UNROLL_STATES_
-        for (int i = 0; i < QS_RIGID_OMEGA1; i++)
-            xc[i] = x[i];
+        if (stage) {
+            QS_UNROLL_STATES_
+            for (int i = 0; i < QS_RIGID_OMEGA1; i++)
+                xc[i] = x[i];
+        }
         for (int i = 0; i < 3; i++) {
             ac[i] = a[i];
             tc[i] = tau[i];
         }
-        rigid_extras(m, c, rot->omega, xc, contact, ac, tc);
+        rigid_extras(m, c, rot->omega, stage ? xc : x, contact, ac, tc);
         for (int i = 0; i < 3; i++) {
             a[i] = ac[i];
             tau[i] = tc[i];
@@ -457,7 +464,7 @@ void qs_rigid_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
     rot.h = momentum(m, &x[QS_RIGID_OMEGA1], w);
     rot.dh = rigid_rotors(m, x, in, dxdt);
     rot.omega = &x[QS_RIGID_OMEGA1];
-    rigid_body(m, NULL, &rot, x, dxdt);
+    rigid_body(m, NULL, &rot, x, false, dxdt);
 }
 
 void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX],
@@ -466,7 +473,7 @@ void qs_rigid_body_deriv(const qs_rigid_model *m, const qs_scalar x[QS_RIGID_NX]
 {
     const stage_rotors rot = { { u[0], u[1], u[2], u[3] }, m->jr_kg_m2 * w_rad_s, 0,
                                &x[QS_RIGID_OMEGA1] };
-    rigid_body(m, NULL, &rot, x, dxdt);
+    rigid_body(m, NULL, &rot, x, false, dxdt);
 }
 
 /*
@@ -482,13 +489,13 @@ static __attribute__((noinline)) qs_scalar rigid_step_body(const qs_rigid_model 
 {
     const size_t n = QS_RIGID_OMEGA1;
     qs_scalar acc[QS_RIGID_OMEGA1], k[QS_RIGID_OMEGA1], xt[QS_RIGID_OMEGA1];
-    rigid_body(m, c, rot, x, k);
+    rigid_body(m, c, rot, x, false, k);
     qs_rk4_first(acc, xt, x, k, ws->half_h_s, n, true);
-    rigid_body(m, c, &rot[stride], xt, k);
+    rigid_body(m, c, &rot[stride], xt, true, k);
     qs_rk4_next(acc, xt, x, k, ws->half_h_s, n, true);
-    rigid_body(m, c, &rot[2 * stride], xt, k);
+    rigid_body(m, c, &rot[2 * stride], xt, true, k);
     qs_rk4_next(acc, xt, x, k, ws->h_s, n, true);
-    rigid_body(m, c, &rot[3 * stride], xt, k);
+    rigid_body(m, c, &rot[3 * stride], xt, true, k);
     return qs_rk4_last(x, acc, k, ws->sixth_h_s, n, true);
 }
 
