@@ -100,6 +100,13 @@ qs_err qs_mixer_init(qs_mixer *m, const qs_frame *f);
  */
 qs_err qs_mixer_init_gains(qs_mixer *m, const qs_frame *f, const qs_scalar gain[QS_ROTOR_COUNT]);
 
+/* U_k (row k of the mix) from the squared rotor speeds sq = W. */
+static inline qs_scalar qs_mixer_row(const qs_mixer *m, int k, const qs_scalar sq[QS_ROTOR_COUNT])
+{
+    const qs_scalar *c = m->coef[k];
+    return m->scale[k] * (c[0] * sq[0] + c[1] * sq[1] + c[2] * sq[2] + c[3] * sq[3]);
+}
+
 /* U1..U4 (N, N m, N m, N m) and w (rad/s) from rotor speeds omega_rad_s[4]. */
 static inline void qs_mixer_apply(const qs_mixer *m, const qs_scalar omega_rad_s[QS_ROTOR_COUNT],
                                   qs_scalar u[4], qs_scalar *w_rad_s)
@@ -108,12 +115,32 @@ static inline void qs_mixer_apply(const qs_mixer *m, const qs_scalar omega_rad_s
     const qs_scalar sq[QS_ROTOR_COUNT] = {
         omega_rad_s[0] * omega_rad_s[0], omega_rad_s[1] * omega_rad_s[1],
         omega_rad_s[2] * omega_rad_s[2], omega_rad_s[3] * omega_rad_s[3] };
-    for (int k = 0; k < 4; k++) {
-        const qs_scalar *c = m->coef[k];
-        u[k] = m->scale[k] * (c[0] * sq[0] + c[1] * sq[1] + c[2] * sq[2] + c[3] * sq[3]);
-    }
+    for (int k = 0; k < 4; k++)
+        u[k] = qs_mixer_row(m, k, sq);
     *w_rad_s = m->spin[0] * omega_rad_s[0] + m->spin[1] * omega_rad_s[1] +
                m->spin[2] * omega_rad_s[2] + m->spin[3] * omega_rad_s[3];
+}
+
+/*
+ * U1..U4 at four sets of rotor speeds (a step's RK4 stages) into u[s]: qs_mixer_apply's
+ * sums, taken row by row (a rolled loop: compact, and a row's coefficients loaded once for
+ * the four sets).
+ */
+static QS_ALWAYS_INLINE void qs_mixer_apply_stages(const qs_mixer *m,
+                                                   const qs_scalar omega_rad_s[4][QS_ROTOR_COUNT],
+                                                   qs_scalar *const u[4])
+{
+    qs_scalar sq[4][QS_ROTOR_COUNT];
+    QS_UNROLL(4)
+    for (int s = 0; s < 4; s++) {
+        for (int i = 0; i < QS_ROTOR_COUNT; i++)
+            sq[s][i] = omega_rad_s[s][i] * omega_rad_s[s][i];
+    }
+    for (int k = 0; k < 4; k++) {
+        QS_UNROLL(4)
+        for (int s = 0; s < 4; s++)
+            u[s][k] = qs_mixer_row(m, k, sq[s]);
+    }
 }
 
 #endif /* QS_MIXER_H */
