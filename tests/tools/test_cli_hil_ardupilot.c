@@ -505,7 +505,7 @@ static void test_silence(void)
         char line[2048];
         got += recv_line(fd, line, sizeof line, 2000) > 0;
     }
-    const struct timespec gap = { 0, 900000000 };
+    const struct timespec gap = { 1, 500000000 }; /* 1.2 s alone: margin for a slow machine */
     nanosleep(&gap, NULL);
     send_servo(fd, port, 300, 1000, mid, 16);
     char line[2048];

@@ -378,7 +378,7 @@ static void test_silence(void)
     static seen s;
     seen_init(&s);
     fly(fd, &s, 100, climb); /* 0.4 s, motors at 0.75 from 0.2 s */
-    const struct timespec gap = { 0, 900000000 };
+    const struct timespec gap = { 1, 500000000 }; /* 1.2 s alone: margin for a slow machine */
     nanosleep(&gap, NULL);
     (void)kill(pid, SIGTERM);
     QS_CHECK_INT(exit_status(wait_q(pid, 10)), 0);
