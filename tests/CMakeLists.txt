@@ -55,6 +55,7 @@ qs_add_test(test_run_accuracy tools/test_run_accuracy.c qs_posix)
 qs_add_test(test_cli_rigid tools/test_cli_rigid.c qs_posix)
 qs_add_test(test_cli_lin tools/test_cli_lin.c qs_posix)
 qs_add_test(test_cli_hardening tools/test_cli_hardening.c qs_posix)
+qs_add_test(test_cli_fixed tools/test_cli_fixed.c qs_posix)
 qs_add_test(test_cli_hil tools/test_cli_hil.c qs_posix)
 qs_add_test(test_cli_hil_ardupilot tools/test_cli_hil_ardupilot.c qs_posix)
 qs_add_test(test_cli_hil_px4 tools/test_cli_hil_px4.c qs_posix)
@@ -64,7 +65,8 @@ qs_add_test(test_cli_hil_px4 tools/test_cli_hil_px4.c qs_posix)
 # failsafe timed on the wall clock, HITL in real time.
 set_tests_properties(test_cli_hil test_cli_hil_ardupilot test_cli_hil_px4 PROPERTIES RUN_SERIAL TRUE
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
-set_tests_properties(test_cli test_run_accuracy test_cli_rigid test_cli_lin test_cli_hardening PROPERTIES
+set_tests_properties(test_cli test_run_accuracy test_cli_rigid test_cli_lin test_cli_hardening
+  test_cli_fixed PROPERTIES
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
 # Output files under signals, limits and permissions: one executable, one ctest test per part.
 add_executable(test_cli_output tools/test_cli_output.c)

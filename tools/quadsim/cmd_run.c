@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "qs/model_paper_q.h"
 #include "hold.h"
 #include "hal/esc.h"
 #include "hal/fault.h"
@@ -30,6 +31,9 @@ static const char help[] =
     "  --frame NAME          renumber the rotors by quadrant: paper, betaflight-quadx,\n"
     "                        px4-quadx, ardupilot-quadx (default: the preset's own\n"
     "                        numbering)\n"
+    "  --scalar NAME         the model's numbers: this build's own (double or float, the\n"
+    "                        default) or fixed: the paper model in integers (qs/model_paper_q.h;\n"
+    "                        with --omega or --esc/--cmd; angles written wrapped to (-pi, pi])\n"
     "  --dt S                step in seconds (default 0.001)\n"
     "  --duration S          simulated time, a whole number of steps (default 1)\n"
     "  --ic NAME=V[,...]     initial state (SI units; everything else starts at 0):\n"
@@ -70,7 +74,7 @@ static const char help[] =
 
 typedef struct run_args {
     const char *model, *preset, *params, *frame, *dt, *duration, *ic, *omega, *esc, *cmd,
-        *every, *out, *script, *scenario, *seed, *faults, *hold;
+        *every, *out, *script, *scenario, *seed, *faults, *hold, *scalar;
     bool strict, arming, no_ground;
 } run_args;
 
@@ -88,8 +92,45 @@ static int parse_args(int argc, char **argv, run_args *a, bool *help_out)
         { "--script", &a->script, NULL }, { "--scenario", &a->scenario, NULL },
         { "--seed", &a->seed, NULL },     { "--no-ground", NULL, &a->no_ground },
         { "--faults", &a->faults, NULL }, { "--hold", &a->hold, NULL },
+        { "--scalar", &a->scalar, NULL },
     };
     return cli_parse_options(CMD, argc, argv, opts, sizeof opts / sizeof opts[0], help, help_out);
+}
+
+/*
+ * --scalar fixed: the fixed-point paper model steps beside the vehicle, with the commands
+ * the vehicle's step was given (through the ESCs when they drive it), and its state is
+ * what the vehicle holds and the CSV shows after each step: the vehicle's own step from
+ * that state is the HAL's clock and nothing more.
+ */
+static qs_paper_q fixed_q;
+static bool fixed_on;
+static const qs_scalar *fixed_cmd; /* the commands of the step just taken */
+static posix_sim *fixed_sim;
+
+static void fixed_mirror(qs_vehicle *v)
+{
+    double x[QS_PAPER_NX];
+    qs_paper_q_get_state(&fixed_q, x);
+    for (int i = 0; i < QS_PAPER_NX; i++)
+        v->x[i] = (qs_scalar)x[i];
+}
+
+static void fixed_step(qs_vehicle *v)
+{
+    int32_t cq[QS_ROTOR_COUNT];
+    for (int i = 0; i < QS_ROTOR_COUNT; i++)
+        cq[i] = qs_paper_q_omega((double)fixed_cmd[i], &fixed_q.status);
+    qs_paper_q_step(&fixed_q, cq);
+    fixed_mirror(v);
+}
+
+/* The ESC path's publish: the fixed step first, then the row. */
+static int fixed_publish(void *context, const qs_vehicle *v)
+{
+    (void)context;
+    fixed_step((qs_vehicle *)(uintptr_t)v); /* the run's own vehicle, not a const one */
+    return posix_sim_publish(fixed_sim, v);
 }
 
 /* Lines on stderr for anything an ESC had to clamp, reject or ignore: nothing silent. */
@@ -220,6 +261,21 @@ int cmd_run(int argc, char **argv)
     if (a.model != NULL && (rc = cli_model(CMD, a.model, &model)) != 0)
         return rc;
     const bool rigid = model == QS_MODEL_RIGID;
+    if (a.scalar != NULL && strcmp(a.scalar, "fixed") == 0) {
+        if (rigid)
+            return cli_fail(CMD, "--scalar fixed: the paper model only so far (the rigid model "
+                                 "has no fixed-point step yet)");
+        if (a.script != NULL || a.faults != NULL)
+            return cli_fail(CMD, "--scalar fixed takes --omega or --esc with --cmd (not %s)",
+                            a.script != NULL ? "--script" : "--faults");
+        fixed_on = true;
+    } else if (a.scalar != NULL && strcmp(a.scalar, QS_SCALAR_NAME) != 0) {
+        if (strcmp(a.scalar, "double") == 0 || strcmp(a.scalar, "float") == 0)
+            return cli_fail(CMD, "--scalar %s: this build's scalar is " QS_SCALAR_NAME
+                                 " (configure with -DQS_SCALAR=%s for %s)",
+                            a.scalar, a.scalar, a.scalar);
+        return cli_fail(CMD, "unknown scalar '%s' (known: " QS_SCALAR_NAME ", fixed)", a.scalar);
+    }
     if (a.scenario != NULL && !rigid)
         return cli_fail(CMD, "--scenario needs --model rigid (the scenarios start on the ground)");
     if (a.no_ground && !rigid)
@@ -390,6 +446,20 @@ int cmd_run(int argc, char **argv)
     if ((rc = cli_check_ic(CMD, model, &p, ic)) != 0)
         return rc;
     qs_vehicle_set_ic(&v, ic);
+    if (fixed_on) {
+        if (qs_paper_q_init(&fixed_q, &p, &frame, dt) != QS_OK)
+            return cli_fail(CMD, "--scalar fixed: a constant of this vehicle does not fit its "
+                                 "fixed-point format (model_paper_q.h)");
+        double x[QS_PAPER_NX];
+        for (int i = 0; i < QS_PAPER_NX; i++)
+            x[i] = (double)v.x[i];
+        qs_paper_q_set_state(&fixed_q, x);
+        if (fixed_q.status.saturated)
+            return cli_fail(CMD, "--scalar fixed: --ic is outside the fixed-point formats "
+                                 "(|position| < 1024 m, |speed| < 256 m/s, |rate| < 64 rad/s, "
+                                 "rotor speeds < 4096 rad/s)");
+        fixed_mirror(&v);
+    }
     static hold_ctl ctl;
     if (a.hold != NULL && hold_init(&ctl, &v, &p, hold_xyz) != QS_OK)
         return cli_fail(CMD, "--hold: the rotor table's mix has no inverse");
@@ -440,6 +510,11 @@ int cmd_run(int argc, char **argv)
         hal_esc_config cfg;
         hal_esc_config_default(&cfg, proto);
         cfg.require_arming = a.arming;
+        if (fixed_on) {
+            fixed_sim = &sim;
+            fixed_cmd = loop.omega_cmd_rad_s;
+            sim.platform.publish = fixed_publish;
+        }
         err = hal_loop_init(&loop, &sim.platform, &v, &p, &cfg);
         if (err == QS_OK && faulty)
             err = hal_loop_set_faults(&loop, &faults);
@@ -476,6 +551,10 @@ int cmd_run(int argc, char **argv)
             if (faulty)
                 hal_faults_commands(&faults, cmd, true);
             diverged = qs_vehicle_step(&v, cmd) != QS_OK;
+            if (!diverged && fixed_on) {
+                fixed_cmd = cmd;
+                fixed_step(&v);
+            }
             if (!diverged && faulty)
                 (void)hal_faults_update(&faults, &v);
             if (!diverged)
@@ -499,6 +578,11 @@ int cmd_run(int argc, char **argv)
         report_esc(&loop);
     report_faults(&plan, faults.applied);
     report_vehicle(&v, &p, dt);
+    if (fixed_on && fixed_q.status.saturated)
+        fprintf(stderr, "quadsim run: note: fixed point saturated at step %" PRIu64 " (t = %.17g "
+                        "s): a state or a derivative left its format's range and went on from "
+                        "its end (model_paper_q.h)\n",
+                fixed_q.saturated_step, (double)fixed_q.saturated_step * dt);
     if (diverged)
         return report_divergence(&v, dt);
     return CLI_EXIT_OK;
