@@ -75,6 +75,27 @@ static inline char *stderr_text(void)
     return e != NULL ? e : strdup("");
 }
 
+/* A log file parsed (csv_parse copies the text: nothing else to free but the csv). */
+static inline csv csv_file(const char *path)
+{
+    size_t len;
+    char *text = read_all(path, &len);
+    csv c = csv_parse(text != NULL ? text : "", text != NULL ? len : 0);
+    free(text);
+    return c;
+}
+
+/* The lockstep bridges' failsafe, as the child's stderr tells it: its own first line, one
+   failsafe counted, ESC 1's signal lost once. */
+static inline void check_failsafe_notes(const char *silence_line)
+{
+    char *e = stderr_text();
+    QS_CHECK(strstr(e, silence_line) != NULL);
+    QS_CHECK(strstr(e, "failsafes 1") != NULL);
+    QS_CHECK(strstr(e, "ESC 1 lost its signal 1 times") != NULL);
+    free(e);
+}
+
 /* The test's start: quadsim from argv[1], a scratch directory from tmpl. false (after
    printing why) when the test cannot run. */
 static inline bool hil_test_setup(int argc, char **argv, const char *name, const char *tmpl)

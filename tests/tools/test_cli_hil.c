@@ -410,9 +410,7 @@ static void test_command_directions(void)
         QS_CHECK(wait_q(pid, 10) == 0);
         close(fdm);
         close(tx);
-        size_t len;
-        char *log = read_all(p_log, &len);
-        csv c = csv_parse(log != NULL ? log : "", log != NULL ? len : 0);
+        csv c = csv_file(p_log);
         QS_CHECK(c.rows == 1101);
         if (c.rows == 1101) {
             const double d[3] = { at(&c, 1100, 14), at(&c, 1100, 15), at(&c, 1100, 16) };
@@ -424,7 +422,6 @@ static void test_command_directions(void)
                     QS_CHECK(fabs(d[k]) < 0.01 * fabs(d[axis]));
         }
         csv_free(&c);
-        free(log);
     }
 }
 

@@ -345,16 +345,13 @@ static void test_rest(void)
     char *e = stderr_text();
     QS_CHECK(strstr(e, "quadsim hil: 100 steps, packets in 100 out 100 malformed 0") != NULL);
     free(e);
-    size_t len;
-    char *log = read_all(p_log, &len);
-    csv c = csv_parse(log != NULL ? log : "", log != NULL ? len : 0);
+    csv c = csv_file(p_log);
     QS_CHECK(c.rows == 101); /* step 0 and one row per step */
     if (c.rows == 101) {
         QS_CHECK(at(&c, 100, 0) == 0.1);
         QS_CHECK(at(&c, 100, c.ncols - 4) == 1000 && at(&c, 100, c.ncols - 1) == 1000);
     }
     csv_free(&c);
-    free(log);
 }
 
 /* A repeat, a gap, malformed packets, a restart, 32 channels; all counted. */
@@ -515,14 +512,8 @@ static void test_silence(void)
     (void)kill(pid, SIGTERM);
     QS_CHECK_INT(exit_status(wait_q(pid, 10)), 0);
     close(fd);
-    char *e = stderr_text();
-    QS_CHECK(strstr(e, "no packet from ArduPilot for 0.3 s at t = 0.300 s") != NULL);
-    QS_CHECK(strstr(e, "failsafes 1") != NULL);
-    QS_CHECK(strstr(e, "ESC 1 lost its signal 1 times") != NULL);
-    free(e);
-    size_t len;
-    char *log = read_all(p_log, &len);
-    csv c = csv_parse(log != NULL ? log : "", log != NULL ? len : 0);
+    check_failsafe_notes("no packet from ArduPilot for 0.3 s at t = 0.300 s");
+    csv c = csv_file(p_log);
     /* Rows: t = 0.300 the last packet; 100 ms later (+ the lag) the motors are stopped. */
     QS_CHECK(c.rows > 700);
     if (c.rows > 700) {
@@ -533,7 +524,6 @@ static void test_silence(void)
         QS_CHECK(w_run > 100 && w_cut > 0.5 * w_run && w_end < 0.01 * w_run);
     }
     csv_free(&c);
-    free(log);
 }
 
 /* A session with noise (seeded) twice: the same log bytes. */

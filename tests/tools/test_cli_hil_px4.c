@@ -244,12 +244,9 @@ static void test_rest(void)
     QS_CHECK(strstr(e, "quadsim hil: 2000 steps (500 exchanges), messages in ") != NULL);
     QS_CHECK(strstr(e, "the noise the parameter set leaves at 0 is on") != NULL);
     free(e);
-    size_t len;
-    char *log = read_all(p_log, &len);
-    csv c = csv_parse(log != NULL ? log : "", log != NULL ? len : 0);
+    csv c = csv_file(p_log);
     QS_CHECK(c.rows == 2001); /* step 0 and every physics step (4 per exchange) */
     csv_free(&c);
-    free(log);
 }
 
 /* PX4's quaternion of roll, pitch, yaw (Z-Y-X, NED / FRD). */
@@ -383,14 +380,8 @@ static void test_silence(void)
     (void)kill(pid, SIGTERM);
     QS_CHECK_INT(exit_status(wait_q(pid, 10)), 0);
     close(fd);
-    char *e = stderr_text();
-    QS_CHECK(strstr(e, "no HIL_ACTUATOR_CONTROLS from PX4 for 0.3 s") != NULL);
-    QS_CHECK(strstr(e, "failsafes 1") != NULL);
-    QS_CHECK(strstr(e, "ESC 1 lost its signal 1 times") != NULL);
-    free(e);
-    size_t len;
-    char *log = read_all(p_log, &len);
-    csv c = csv_parse(log != NULL ? log : "", log != NULL ? len : 0);
+    check_failsafe_notes("no HIL_ACTUATOR_CONTROLS from PX4 for 0.3 s");
+    csv c = csv_file(p_log);
     QS_CHECK(c.rows > 1000);
     if (c.rows > 1000) {
         const double w_run = at(&c, 400, 17), w_end = at(&c, 900, 17);
@@ -399,7 +390,6 @@ static void test_silence(void)
         QS_CHECK(w_run > 300 && w_end < 0.01 * w_run);
     }
     csv_free(&c);
-    free(log);
 }
 
 /* The same session twice: the same log bytes. */
