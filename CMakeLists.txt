@@ -2,10 +2,18 @@ cmake_minimum_required(VERSION 3.20)
 project(quadsim VERSION 0.1.0 LANGUAGES C)
 
 # Scalar type of core/ and hal/, fixed at configure time (core/include/qs/scalar.h).
-set(QS_SCALAR "double" CACHE STRING "Scalar type of the core: double or float")
-set_property(CACHE QS_SCALAR PROPERTY STRINGS double float)
-if(NOT QS_SCALAR MATCHES "^(double|float)$")
-  message(FATAL_ERROR "QS_SCALAR must be 'double' or 'float', not '${QS_SCALAR}'")
+# fixed: a cross build whose vehicle steps the integer models (qs/model_paper_q.h), float
+# for parameters and the HAL. A host build holds the fixed-point backend next to its double
+# or float one (quadsim run --scalar fixed), so a host fixed tree would only lose tools.
+set(QS_SCALAR "double" CACHE STRING "Scalar type of the core: double, float, or fixed (cross builds)")
+set_property(CACHE QS_SCALAR PROPERTY STRINGS double float fixed)
+if(NOT QS_SCALAR MATCHES "^(double|float|fixed)$")
+  message(FATAL_ERROR "QS_SCALAR must be 'double', 'float' or 'fixed', not '${QS_SCALAR}'")
+endif()
+if(QS_SCALAR STREQUAL "fixed" AND NOT CMAKE_CROSSCOMPILING)
+  message(FATAL_ERROR "QS_SCALAR=fixed is a cross-build scalar (presets cortex-m3-fixed, "
+    "cortex-m0-fixed); a host build has the fixed-point backend beside its double or float "
+    "one: quadsim run --scalar fixed")
 endif()
 option(QS_WERROR "Treat warnings as errors" OFF)
 option(QS_SANITIZE "Build with -fsanitize=address,undefined" OFF)

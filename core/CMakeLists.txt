@@ -1,6 +1,10 @@
 # core: pure computation (scalar layer, parameters, mixer, models, RK4).
+set(QS_FIXED 0)
 if(QS_SCALAR STREQUAL "float")
   set(QS_SCALAR_FLOAT 1)
+elseif(QS_SCALAR STREQUAL "fixed")
+  set(QS_SCALAR_FLOAT 1) # the interface scalar of a fixed-point build (config.h.in)
+  set(QS_FIXED 1)
 else()
   set(QS_SCALAR_FLOAT 0)
 endif()

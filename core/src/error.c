@@ -30,6 +30,7 @@ const char *qs_strerror(int code)
     case QS_ERR_NOT_WHOLE: return "must be a whole number";
     case QS_ERR_NO_EFFECTS:
         return "wind, turbulence or a battery asked for, and the vehicle links no effects";
+    case QS_ERR_NOT_FIXED: return "is not modelled by the fixed-point backend";
     }
     return "unknown error";
 }

@@ -238,4 +238,4 @@ static qs_scalar vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_
     return paper_step(&v->m.paper, &v->lag, &v->rk4, v->x, omega_cmd_rad_s);
 }
 
-const qs_model_class qs_model_paper = { QS_MODEL_PAPER, vehicle_init, vehicle_step };
+const qs_model_class qs_model_paper = { QS_MODEL_PAPER, false, vehicle_init, vehicle_step };

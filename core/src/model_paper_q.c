@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "qs/rotor_lag.h"
+#include "qs/vehicle.h"
 
 #define PI 3.14159265358979323846
 
@@ -19,8 +20,10 @@ static const uint8_t group_of[QS_PAPER_NX] = {
     [QS_PAPER_OMEGA1 + 2] = G_OMEGA, [QS_PAPER_OMEGA1 + 3] = G_OMEGA,
 };
 
-/* Binary-angle units per radian: 2^32 / (2 pi). */
+/* Binary-angle units per radian: 2^32 / (2 pi); and radians per unit (a product is one
+   correctly rounded operation everywhere, soft float included). */
 #define ANGLE_PER_RAD (4294967296.0 / (2.0 * PI))
+#define RAD_PER_ANGLE (2.0 * PI / 4294967296.0)
 
 /* v as m 2^-s with m in [2^28, 2^29) (exact operations only: the same bits everywhere). */
 static qs_q_k konst(double v)
@@ -175,7 +178,7 @@ void qs_paper_q_get_state(const qs_paper_q *m, double x[QS_PAPER_NX])
 {
     for (int i = 0; i < QS_PAPER_NX; i++) {
         const int g = group_of[i];
-        x[i] = g == G_ANGLE ? (double)m->x[i] / ANGLE_PER_RAD
+        x[i] = g == G_ANGLE ? (double)m->x[i] * RAD_PER_ANGLE
                             : qs_q_to_double(m->x[i], (unsigned)frac_of[g]);
     }
 }
@@ -347,3 +350,51 @@ void qs_paper_q_step(qs_paper_q *m, const int32_t cmd[QS_ROTOR_COUNT])
     if (m->status.saturated && m->saturated_step == 0)
         m->saturated_step = m->steps;
 }
+
+/*
+ * The model's class (qs/vehicle.h): the integer state lives in v->m.q.paper; v->x mirrors
+ * it after every step (each Q value converted once, exactly where the scalar holds it),
+ * and a v->x changed since the mirror (set by hand) is taken in first.
+ */
+static void take_state(qs_vehicle *v)
+{
+    double x[QS_PAPER_NX];
+    for (int i = 0; i < QS_PAPER_NX; i++)
+        x[i] = (double)v->x[i];
+    qs_paper_q_set_state(&v->m.q.paper, x);
+}
+
+static qs_scalar mirror_state(qs_vehicle *v)
+{
+    double x[QS_PAPER_NX];
+    qs_paper_q_get_state(&v->m.q.paper, x);
+    qs_scalar sum = 0;
+    for (int i = 0; i < QS_PAPER_NX; i++) {
+        v->x[i] = v->m.q.mirror[i] = (qs_scalar)x[i];
+        sum += qs_abs(v->x[i]);
+    }
+    return sum;
+}
+
+static qs_err vehicle_init(qs_vehicle *v, const qs_params *p, const qs_frame *f, bool ground)
+{
+    (void)ground;
+    const qs_err err = qs_paper_q_init(&v->m.q.paper, p, f, (double)v->rk4.h_s);
+    if (err == QS_OK)
+        (void)mirror_state(v);
+    return err;
+}
+
+static qs_scalar vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT])
+{
+    qs_paper_q *m = &v->m.q.paper;
+    if (memcmp(v->m.q.mirror, v->x, QS_PAPER_NX * sizeof v->x[0]) != 0)
+        take_state(v);
+    int32_t cmd[QS_ROTOR_COUNT];
+    for (int j = 0; j < QS_ROTOR_COUNT; j++)
+        cmd[j] = qs_paper_q_omega((double)omega_cmd_rad_s[j], &m->status);
+    qs_paper_q_step(m, cmd);
+    return mirror_state(v);
+}
+
+const qs_model_class qs_model_paper_q = { QS_MODEL_PAPER, true, vehicle_init, vehicle_step };

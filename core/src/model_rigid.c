@@ -619,7 +619,7 @@ static qs_scalar vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_
     return rigid_step(&v->m.rigid, &v->contact, &v->lag, &v->rk4, v->x, omega_cmd_rad_s);
 }
 
-const qs_model_class qs_model_rigid = { QS_MODEL_RIGID, vehicle_init, vehicle_step };
+const qs_model_class qs_model_rigid = { QS_MODEL_RIGID, false, vehicle_init, vehicle_step };
 
 void qs_rigid_specific_force(const qs_rigid_model *m, const qs_rigid_contact *c,
                              const qs_scalar x[QS_RIGID_NX], qs_scalar f_b[3])

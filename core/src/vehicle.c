@@ -77,8 +77,22 @@ qs_err qs_vehicle_init_opts(qs_vehicle *v, qs_model_id id, const qs_params *p,
     if (opts != NULL)
         o = *opts;
     o.effects = &qs_vehicle_effects;
-    return qs_vehicle_init_class(v, id == QS_MODEL_RIGID ? &qs_model_rigid : &qs_model_paper, p,
-                                 f, dt_s, &o);
+#if QS_FIXED
+    o.fixed = true; /* a fixed-point build: the integer models only */
+#endif
+    const qs_model_class *cls;
+    if (o.fixed) {
+        if (id == QS_MODEL_RIGID)
+            return QS_ERR_NOT_FIXED;
+        cls = &qs_model_paper_q;
+    } else {
+#if QS_FIXED
+        cls = NULL;
+#else
+        cls = id == QS_MODEL_RIGID ? &qs_model_rigid : &qs_model_paper;
+#endif
+    }
+    return qs_vehicle_init_class(v, cls, p, f, dt_s, &o);
 }
 
 qs_err qs_vehicle_init_class(qs_vehicle *v, const qs_model_class *cls, const qs_params *p,
@@ -249,6 +263,8 @@ qs_err qs_vehicle_set_rotor_gains(qs_vehicle *v, const qs_frame *f,
 {
     if (v == NULL)
         return QS_ERR_ARG;
+    if (v->cls->fixed)
+        return QS_ERR_NOT_FIXED; /* its mixer rows are integers, made once (model_paper_q.h) */
     const qs_err err = qs_mixer_init_gains(
         v->model == QS_MODEL_RIGID ? &v->m.rigid.mixer : &v->m.paper.mixer, f, gain);
     if (err != QS_OK)

@@ -4,7 +4,12 @@
 #   firmware-<board>.elf     the SysTick loop with a stubbed pulse input, link-only, no
 #                            semihosting (and .bin for st-flash)
 # Emulator: QEMU machine name; board: a real flight-controller-class MCU of the same core.
-if(QS_CM_CPU STREQUAL "cortex-m0plus")
+if(QS_CM_CPU STREQUAL "cortex-m0")
+  set(emulator microbit)      # BBC micro:bit, nRF51822: QEMU's Cortex-M0
+  set(board nrf51822)
+  set(board_hz 16000000)      # HFCLK 16 MHz
+  set(emulator_hz 16000000)   # QEMU's nRF51 clocks its SysTick at 16 MHz
+elseif(QS_CM_CPU STREQUAL "cortex-m0plus")
   set(emulator "")            # QEMU has no M0+ mps2 image
   set(board stm32g071)
   set(board_hz 16000000)      # HSI16 after reset
@@ -21,7 +26,9 @@ elseif(QS_CM_CPU STREQUAL "cortex-m7")
   set(board stm32h743)
   set(board_hz 64000000)      # HSI after reset
 endif()
-set(emulator_hz 25000000)     # mps2 FPGA images: 25 MHz system clock (and SysTick)
+if(NOT emulator_hz)
+  set(emulator_hz 25000000)   # mps2 FPGA images: 25 MHz system clock (and SysTick)
+endif()
 set(QS_CM_PRESET "${QS_CM_CPU}" CACHE STRING "Name printed in benchmark lines")
 
 # Stack usage per function (.su) and the call graph with it (.ci), for the footprint tool.
@@ -89,6 +96,7 @@ if(emulator)
     regress_main.c ${PROJECT_SOURCE_DIR}/tests/regress/regress_cases.c LIBS qs_cm_semihost)
   target_include_directories(regress-${emulator} PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress)
   qs_cm_image(bench-${emulator} ${emulator} ${emulator_hz} bench_main.c LIBS qs_cm_semihost)
+  target_compile_definitions(bench-${emulator} PRIVATE CM_SYSTICK_HZ=${emulator_hz}u)
 endif()
 qs_cm_image(firmware-${board} ${board} ${board_hz} board_main.c)
 

@@ -1,5 +1,6 @@
 # CMake toolchain file: Arm Cortex-M with arm-none-eabi-gcc and newlib (Debian packages
 # gcc-arm-none-eabi, libnewlib-arm-none-eabi). QS_CM_CPU picks the core and its ABI:
+#   cortex-m0      -mcpu=cortex-m0, soft float (ARMv6-M as the M0+: no 32 x 32 -> 64 multiply)
 #   cortex-m0plus  -mcpu=cortex-m0plus, soft float
 #   cortex-m3      -mcpu=cortex-m3, soft float
 #   cortex-m4f     -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard (single precision FPU)
@@ -25,9 +26,11 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
 
-set(QS_CM_CPU "cortex-m4f" CACHE STRING "Cortex-M core: cortex-m0plus, cortex-m3, cortex-m4f, cortex-m7")
+set(QS_CM_CPU "cortex-m4f" CACHE STRING "Cortex-M core: cortex-m0, cortex-m0plus, cortex-m3, cortex-m4f, cortex-m7")
 list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES QS_CM_CPU)
-if(QS_CM_CPU STREQUAL "cortex-m0plus")
+if(QS_CM_CPU STREQUAL "cortex-m0")
+  set(_qs_cpu "-mcpu=cortex-m0 -mfloat-abi=soft")
+elseif(QS_CM_CPU STREQUAL "cortex-m0plus")
   set(_qs_cpu "-mcpu=cortex-m0plus -mfloat-abi=soft")
 elseif(QS_CM_CPU STREQUAL "cortex-m3")
   set(_qs_cpu "-mcpu=cortex-m3 -mfloat-abi=soft")
@@ -36,7 +39,7 @@ elseif(QS_CM_CPU STREQUAL "cortex-m4f")
 elseif(QS_CM_CPU STREQUAL "cortex-m7")
   set(_qs_cpu "-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard")
 else()
-  message(FATAL_ERROR "QS_CM_CPU '${QS_CM_CPU}': use cortex-m0plus, cortex-m3, cortex-m4f or cortex-m7")
+  message(FATAL_ERROR "QS_CM_CPU '${QS_CM_CPU}': use cortex-m0, cortex-m0plus, cortex-m3, cortex-m4f or cortex-m7")
 endif()
 # Sections per function and object so --gc-sections drops what an image does not call
 # (the host-only analysis code in core/, the parameter-file tables, ...).

@@ -1,8 +1,8 @@
 /*
  * Emulator image: instructions per RK4 step, measured under QEMU -icount shift=0 (one
  * instruction per virtual nanosecond) by reading SysTick around a run of steps. The mps2
- * boards clock SysTick at 25 MHz, i.e. 40 instructions per tick; a calibration loop of
- * known length checks that first (and the image fails if it does not hold). A benchmark:
+ * boards clock SysTick at 25 MHz, i.e. 40 instructions per tick, the microbit at 16 MHz,
+ * 62.5; a calibration loop of known length checks that first (and the image fails if it does not hold). A benchmark:
  * it prints, the budgets are checked by the host (tests/platform/cortex-m).
  *
  * Output lines:
@@ -31,13 +31,20 @@
 #error "CM_PRESET: the preset name"
 #endif
 
-#define INSTR_PER_TICK 40u /* 1 GHz instruction clock (icount shift=0) / 25 MHz SysTick */
+#ifndef CM_SYSTICK_HZ
+#error "CM_SYSTICK_HZ: the emulated board's SysTick clock"
+#endif
+/* Instructions per SysTick tick, in hundredths: the 1 GHz instruction clock of icount
+   shift=0 over the board's SysTick clock (mps2: 25 MHz, 40.00; microbit: 16 MHz, 62.50). */
+#define IPT100 ((uint32_t)(100000000000ull / CM_SYSTICK_HZ))
 #define CAL_ITER 1000000u
 #define STEPS 2000u
 
+#if !QS_FIXED
 static qs_vehicle v;
 static qs_sensors sensors;
 static bool with_sensors;
+#endif
 static char buf[160];
 
 void cm_fault(void)
@@ -51,13 +58,21 @@ static uint32_t calibrate(void)
 {
     const uint64_t t0 = cm_systick_cycles();
     uint32_t n = CAL_ITER;
+#if defined(__ARM_ARCH_6M__)
+    /* GCC hands Thumb-1 inline assembly the divided syntax, where SUBS has no name */
+    __asm__ volatile(".syntax unified\n1:\n\tsubs %0, %0, #1\n\tbne 1b\n\t.syntax divided"
+                     : "+l"(n) : : "cc");
+#else
     __asm__ volatile("1:\n\tsubs %0, %0, #1\n\tbne 1b" : "+l"(n) : : "cc");
+#endif
     const uint64_t t1 = cm_systick_cycles();
     return (uint32_t)(t1 - t0);
 }
 
 static const qs_scalar omega_a[QS_ROTOR_COUNT] = { 830, 790, 815, 800 };
 static const qs_scalar omega_b[QS_ROTOR_COUNT] = { 790, 830, 800, 815 };
+
+#if !QS_FIXED
 
 static void start(qs_model_id id)
 {
@@ -148,6 +163,7 @@ static uint32_t measure(bool busy)
     }
     return (uint32_t)(cm_systick_cycles() - t0);
 }
+#endif
 
 /* The fixed-point paper model from the same start as start(QS_MODEL_PAPER). */
 static qs_paper_q pq;
@@ -184,7 +200,8 @@ static uint32_t measure_q(bool busy)
 
 static void report_as(const char *name, const char *scalar, uint32_t ticks)
 {
-    const uint32_t per_step = (ticks * INSTR_PER_TICK + STEPS / 2u) / STEPS;
+    const uint32_t per_step =
+        (uint32_t)(((uint64_t)ticks * IPT100 + 50u * STEPS) / (100u * STEPS));
     char *p = cm_put_str(buf, "instructions_per_step " CM_PRESET " ");
     p = cm_put_str(p, name);
     p = cm_put_str(p, " ");
@@ -196,10 +213,12 @@ static void report_as(const char *name, const char *scalar, uint32_t ticks)
     cm_semihost_write0(buf);
 }
 
+#if !QS_FIXED
 static void report(const char *name, uint32_t ticks)
 {
     report_as(name, QS_SCALAR_NAME, ticks);
 }
+#endif
 
 int main(void)
 {
@@ -219,11 +238,21 @@ int main(void)
     p = cm_put_str(p, "\n");
     *p = '\0';
     cm_semihost_write0(buf);
-    if (ipt100 < INSTR_PER_TICK * 100u - 10u || ipt100 > INSTR_PER_TICK * 100u + 10u) {
-        cm_semihost_write0("# calibration: SysTick is not 40 instructions per tick here "
-                           "(run with -icount shift=0)\n");
+    if (ipt100 + 10u < IPT100 || ipt100 > IPT100 + 10u) {
+        cm_semihost_write0("# calibration: SysTick does not count the board's clock at one "
+                           "instruction per ns here (run with -icount shift=0)\n");
         cm_semihost_exit(0);
     }
+#if QS_FIXED
+    /* A fixed-point build: the integer models only (the vehicle's float models are not in
+       its image). */
+    for (int lag = 0; lag < 2; lag++) {
+        start_q();
+        (void)measure_q(lag);
+        start_q();
+        report_as(lag ? "paper-lag" : "paper", "fixed", measure_q(lag));
+    }
+#else
     static const struct {
         const char *name;
         qs_model_id id;
@@ -248,11 +277,6 @@ int main(void)
         start_effects(level);
         report(effects[level], measure(true));
     }
-    for (int lag = 0; lag < 2; lag++) {
-        start_q();
-        (void)measure_q(lag);
-        start_q();
-        report_as(lag ? "paper-lag" : "paper", "fixed", measure_q(lag));
-    }
+#endif
     cm_semihost_exit(1);
 }

@@ -66,12 +66,22 @@ int main(void)
 {
     qs_params p;
     qs_frame frame;
+#if QS_FIXED
+    /* A fixed-point build: the paper model in integers (the rigid model's integer step is
+       not there yet), the paper's vehicle and numbering. */
+    p = qs_preset_paper_table1;
+    if (qs_frame_preset(QS_FRAME_PAPER, &p, &frame) != QS_OK ||
+        qs_vehicle_init_class(&cm_vehicle, &qs_model_paper_q, &p, &frame, QS_K(0.001), NULL) !=
+            QS_OK)
+        return 1;
+#else
     /* The rigid model's default vehicle, in its own (PX4's) motor numbering. */
     p = qs_preset_x500;
     if (qs_frame_from_params(&p, &frame) != QS_OK ||
         /* By class: the image links the rigid model only. */
         qs_vehicle_init_class(&cm_vehicle, &qs_model_rigid, &p, &frame, QS_K(0.001), NULL) != QS_OK)
         return 1;
+#endif
     cm_platform_init(&platform, &loop, DT_US, stub_read_input, NULL, &loop);
     hal_esc_config cfg;
     hal_esc_config_default(&cfg, HAL_ESC_PWM);

@@ -40,7 +40,13 @@ int main(void)
 {
     cm_loop_start(&loop, CM_CPU_HZ, RATE_HZ);
     for (unsigned i = 0; i < REGRESS_CASE_COUNT; i++) {
-        if (regress_begin(&run, i) != QS_OK) {
+        const qs_err err = regress_begin(&run, i);
+        if (err == QS_ERR_NOT_FIXED) {
+            regress_skip_line(i, err, line);
+            cm_semihost_write0(line);
+            continue;
+        }
+        if (err != QS_OK) {
             cm_semihost_write0("# cannot start case ");
             cm_semihost_write0(regress_case_name(i));
             cm_semihost_write0("\n");

@@ -225,8 +225,90 @@ static void test_saturation(void)
     QS_CHECK(q.status.saturated != 0 && q.x[QS_PAPER_DTHETA] == INT32_MAX);
 }
 
+/*
+ * The backend inside a vehicle (qs_model_paper_q): its steps are the integer model's own,
+ * bit for bit; v->x mirrors the integer state after every step; a state set by hand between
+ * steps is taken in; and what the backend does not model is refused with QS_ERR_NOT_FIXED.
+ */
+static void test_vehicle_class(void)
+{
+    qs_params p;
+    QS_CHECK_INT(qs_params_preset("paper-table1", &p), QS_OK);
+    qs_frame f;
+    QS_CHECK_INT(qs_frame_preset(QS_FRAME_PAPER, &p, &f), QS_OK);
+    static qs_vehicle v;
+    static qs_paper_q q;
+    const qs_vehicle_opts opts = { .fixed = true };
+    QS_CHECK_INT(qs_vehicle_init_opts(&v, QS_MODEL_PAPER, &p, &f, QS_K(0.001), &opts), QS_OK);
+    QS_CHECK(v.cls == &qs_model_paper_q && v.cls->fixed && v.model == QS_MODEL_PAPER);
+    QS_CHECK_INT(qs_paper_q_init(&q, &p, &f, (double)QS_K(0.001)), QS_OK);
+    qs_scalar ic[QS_IC_COUNT] = { 0 };
+    ic[4] = QS_K(1.0);  /* z */
+    ic[6] = QS_K(0.1);  /* phi */
+    ic[11] = QS_K(0.2); /* dpsi */
+    for (int j = 0; j < QS_ROTOR_COUNT; j++)
+        ic[QS_IC_ROTOR1 + j] = QS_K(800.0);
+    qs_vehicle_set_ic(&v, ic);
+    double x[QS_PAPER_NX];
+    for (int i = 0; i < QS_PAPER_NX; i++)
+        x[i] = (double)ic[i];
+    qs_paper_q_set_state(&q, x);
+    /* Commands of every kind, the lag busy (a first-order lag on paper-table1's default),
+       one NaN and one above omega_max (mended by the vehicle to 0 and omega_max). */
+    const qs_scalar cmd[3][QS_ROTOR_COUNT] = { { 830, 790, 815, 800 },
+                                               { 790, 830, 800, 815 },
+                                               { 800, (qs_scalar)NAN, 1e6f, 805 } };
+    bool same = true, mirrored = true;
+    for (int n = 0; n < 600; n++) {
+        const qs_scalar *c = cmd[(n / 50) % 3];
+        QS_CHECK_INT(qs_vehicle_step(&v, c), QS_OK);
+        int32_t cq[QS_ROTOR_COUNT];
+        for (int j = 0; j < QS_ROTOR_COUNT; j++) {
+            const double cj = j == 2 && (n / 50) % 3 == 2 ? (double)p.omega_max_rad_s : (double)c[j];
+            cq[j] = qs_paper_q_omega(cj, &q.status);
+        }
+        qs_paper_q_step(&q, cq);
+        same = same && memcmp(q.x, v.m.q.paper.x, sizeof q.x) == 0;
+        qs_paper_q_get_state(&q, x);
+        for (int i = 0; i < QS_PAPER_NX; i++)
+            mirrored = mirrored && v.x[i] == (qs_scalar)x[i];
+    }
+    QS_CHECK(same);
+    QS_CHECK(mirrored);
+    QS_CHECK(v.steps == 600 && v.cmd_invalid == 200 && v.cmd_clamped == 200);
+    /* Set by hand: the next step starts from it (the rates zeroed here: after one step the
+       roll rate is h times the roll acceleration alone, well below the rate it had). */
+    const double dphi_before = (double)v.x[QS_PAPER_DPHI];
+    v.x[QS_PAPER_DPHI] = 0;
+    v.x[QS_PAPER_DTHETA] = 0;
+    v.x[QS_PAPER_DPSI] = 0;
+    for (int i = 0; i < QS_PAPER_NX; i++)
+        x[i] = (double)v.x[i];
+    qs_paper_q_set_state(&q, x);
+    QS_CHECK_INT(qs_vehicle_step(&v, cmd[0]), QS_OK);
+    int32_t cq[QS_ROTOR_COUNT];
+    for (int j = 0; j < QS_ROTOR_COUNT; j++)
+        cq[j] = qs_paper_q_omega((double)cmd[0][j], &q.status);
+    qs_paper_q_step(&q, cq);
+    QS_CHECK(memcmp(q.x, v.m.q.paper.x, sizeof q.x) == 0);
+    printf("set by hand: roll rate %.6g rad/s before, %.6g after one step from 0\n",
+           dphi_before, (double)v.x[QS_PAPER_DPHI]);
+    QS_CHECK(fabs((double)v.x[QS_PAPER_DPHI]) < 0.5 * fabs(dphi_before));
+    /* Not modelled: the rigid model (until its integer step), fault gains. */
+    static qs_vehicle r;
+    qs_params px;
+    QS_CHECK_INT(qs_params_preset("x500", &px), QS_OK);
+    qs_frame fx;
+    QS_CHECK_INT(qs_frame_from_params(&px, &fx), QS_OK);
+    QS_CHECK_INT(qs_vehicle_init_opts(&r, QS_MODEL_RIGID, &px, &fx, QS_K(0.001), &opts),
+                 QS_ERR_NOT_FIXED);
+    const qs_scalar gain[QS_ROTOR_COUNT] = { 1, 1, 0.5f, 1 };
+    QS_CHECK_INT(qs_vehicle_set_rotor_gains(&v, &f, gain), QS_ERR_NOT_FIXED);
+}
+
 int main(void)
 {
+    test_vehicle_class();
     test_terms("paper-table1");
     test_terms("x500");
     test_terms("crazyflie");

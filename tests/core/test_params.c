@@ -305,13 +305,13 @@ static void test_effect_rules(void)
     QS_CHECK(rep.count >= 1 && strcmp(rep.items[0].key, "turb_alt_m") == 0 &&
              rep.items[0].min == 0.5);
     /* Every error code has its own text. */
-    for (int code = -1; code >= -20; code--) {
+    for (int code = -1; code >= -21; code--) {
         const char *s = qs_strerror(code);
         QS_CHECK((s != NULL && strcmp(s, "unknown error") != 0) || code == -12);
-        for (int other = code - 1; other >= -20; other--)
+        for (int other = code - 1; other >= -21; other--)
             QS_CHECK(code == -12 || other == -12 || strcmp(s, qs_strerror(other)) != 0);
     }
-    QS_CHECK(strcmp(qs_strerror(-21), "unknown error") == 0);
+    QS_CHECK(strcmp(qs_strerror(-22), "unknown error") == 0);
 }
 
 int main(void)

@@ -152,7 +152,7 @@ qs_err regress_begin(regress_run *r, unsigned i)
     if ((err = c->preset != NULL ? qs_frame_from_params(&p, &frame)
                                  : qs_frame_preset(QS_FRAME_PAPER, &p, &frame)) != QS_OK)
         return err;
-    const qs_vehicle_opts opts = { .no_ground = c->no_ground, .seed = 7 };
+    const qs_vehicle_opts opts = { .no_ground = c->no_ground, .seed = 7, .fixed = REGRESS_FIXED };
     err = qs_vehicle_init_opts(&r->vehicle, c->model, &p, &frame, QS_K(DT_S), &opts);
     if (err != QS_OK)
         return err;
@@ -229,13 +229,28 @@ static uint64_t hash_state(uint64_t h, const qs_scalar *x, size_t n)
     return h;
 }
 
+/* The fixed-point backend's own integer state (LSB first), every bit of it: its mirror in
+   v->x is rounded to the scalar. */
+static uint64_t hash_q(uint64_t h, const int32_t *x, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        for (unsigned k = 0; k < 4; k++) {
+            const unsigned char byte = (unsigned char)((uint32_t)x[i] >> (8u * k));
+            h = regress_fnv1a(h, &byte, 1);
+        }
+    return h;
+}
+
 int regress_step(regress_run *r)
 {
     if (r->use_loop)
         (void)hal_loop_tick(&r->loop);
     else
         qs_vehicle_step(&r->vehicle, r->omega_cmd);
-    r->hash = hash_state(r->hash, r->vehicle.x, qs_model_state_size(r->vehicle.model));
+    if (r->vehicle.cls->fixed)
+        r->hash = hash_q(r->hash, r->vehicle.m.q.paper.x, QS_PAPER_NX);
+    else
+        r->hash = hash_state(r->hash, r->vehicle.x, qs_model_state_size(r->vehicle.model));
     if (r->sensed) {
         qs_sensor_truth t;
         (void)qs_vehicle_truth(&r->vehicle, &t);
@@ -321,6 +336,17 @@ size_t regress_hexfloat(char *out, double x)
     n += put_udec(out + n, (uint32_t)(exp2 < 0 ? -exp2 : exp2));
     out[n] = '\0';
     return n;
+}
+
+void regress_skip_line(unsigned i, qs_err err, char line[REGRESS_LINE_MAX])
+{
+    size_t n = 0;
+    n += put_str(line + n, "case ");
+    n += put_str(line + n, regress_case_name(i));
+    n += put_str(line + n, " not run: ");
+    n += put_str(line + n, qs_strerror(err));
+    line[n++] = '\n';
+    line[n] = '\0';
 }
 
 void regress_line(const regress_run *r, char line[REGRESS_LINE_MAX])

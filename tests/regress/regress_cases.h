@@ -26,6 +26,17 @@
 #include "hal/script.h"
 #include "qs/vehicle.h"
 
+/*
+ * The fixed-point backend (qs/model_paper_q.h) for every case: on in a -DQS_SCALAR=fixed
+ * build, and where the runner is compiled with -DREGRESS_FIXED=1 (the host side of the
+ * fixed presets' comparison). Such a case hashes the integer state, and a case the backend
+ * does not model is not run: regress_begin returns QS_ERR_NOT_FIXED and the runner prints
+ * regress_skip_line's line in its place, on host and target alike.
+ */
+#ifndef REGRESS_FIXED
+#define REGRESS_FIXED QS_FIXED
+#endif
+
 /* Number of cases; their names are regress_case_name(0 .. REGRESS_CASE_COUNT - 1). */
 #define REGRESS_CASE_COUNT 8
 
@@ -59,6 +70,9 @@ qs_err regress_begin(regress_run *r, unsigned i);
 
 /* One step of the case; returns 1 while steps remain after it, 0 after the last. */
 int regress_step(regress_run *r);
+
+/* "case <name> not run: <reason>\n" for a case whose regress_begin returned err. */
+void regress_skip_line(unsigned i, qs_err err, char line[REGRESS_LINE_MAX]);
 
 /* The case's output line (see above) into line[REGRESS_LINE_MAX], NUL-terminated. */
 void regress_line(const regress_run *r, char line[REGRESS_LINE_MAX]);

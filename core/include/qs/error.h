@@ -27,8 +27,10 @@ typedef enum qs_err {
                                      QS_GUARD_BOUND (qs/vehicle.h) */
     QS_ERR_SPIN = -18,            /* a rotor's spin must be +1 or -1 */
     QS_ERR_NOT_WHOLE = -19,       /* a count (cells, samples) must be a whole number */
-    QS_ERR_NO_EFFECTS = -20       /* the parameters ask for wind, turbulence or a battery, and
+    QS_ERR_NO_EFFECTS = -20,      /* the parameters ask for wind, turbulence or a battery, and
                                      the vehicle was set up without its effects (qs/vehicle.h) */
+    QS_ERR_NOT_FIXED = -21        /* the fixed-point backend does not model what is asked
+                                     (qs/model_paper_q.h names what it has) */
 } qs_err;
 
 /* Short English description of code, never NULL ("unknown error" for other values). */

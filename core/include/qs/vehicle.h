@@ -17,6 +17,7 @@
 #include "qs/error.h"
 #include "qs/mixer.h"
 #include "qs/model_paper.h"
+#include "qs/model_paper_q.h"
 #include "qs/model_rigid.h"
 #include "qs/params.h"
 #include "qs/rk4.h"
@@ -106,6 +107,8 @@ extern const qs_effects_class qs_vehicle_effects; /* defined in vehicle_effects.
  */
 typedef struct qs_model_class {
     qs_model_id id;
+    bool fixed; /* the fixed-point backend: the model steps its own integer state and
+                   mirrors it into v->x after every step (qs_model_paper_q) */
     qs_err (*init)(struct qs_vehicle *v, const qs_params *p, const qs_frame *f, bool ground);
     /* One step; returns the guard's sum (qs_paper_step, qs_rigid_step). */
     qs_scalar (*step)(struct qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_ROTOR_COUNT]);
@@ -113,13 +116,26 @@ typedef struct qs_model_class {
 
 extern const qs_model_class qs_model_paper; /* defined in model_paper.c */
 extern const qs_model_class qs_model_rigid; /* defined in model_rigid.c */
+/* The paper model in fixed point (qs/model_paper_q.h), defined in model_paper_q.c. */
+extern const qs_model_class qs_model_paper_q;
 
+/*
+ * The fixed-point backend inside a vehicle: the integer model and the state it last
+ * mirrored into v->x. v->x stays the state a caller reads and sets: a step that finds v->x
+ * changed since its mirror (set by hand, qs_vehicle_set_ic) takes it into the integer
+ * state first, so "free to read and to set between steps" holds for this backend too.
+ */
+typedef struct qs_vehicle_q {
+    qs_paper_q paper;
+    qs_scalar mirror[QS_STATE_MAX];
+} qs_vehicle_q;
 typedef struct qs_vehicle {
     qs_model_id model;
     const qs_model_class *cls;
     union {
         qs_paper_model paper;
         qs_rigid_model rigid;
+        qs_vehicle_q q; /* cls->fixed */
     } m;
     qs_rotor_lag lag;
     qs_rk4 rk4;
@@ -164,6 +180,8 @@ typedef struct qs_vehicle_opts {
     uint64_t seed;      /* the turbulence's seed (qs/wind.h); 0 is a seed like any other */
     const qs_effects_class *effects; /* qs_vehicle_init_class: the effects to link (NULL:
                                         none); the by-id inits take qs_vehicle_effects */
+    bool fixed;         /* the by-id inits: the fixed-point backend (qs_model_paper_q); a
+                           -DQS_SCALAR=fixed build takes it always */
 } qs_vehicle_opts;
 
 /* qs_vehicle_init with options (opts may be NULL). */

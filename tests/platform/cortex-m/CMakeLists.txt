@@ -8,6 +8,11 @@
 add_executable(regress_host regress_host.c ${PROJECT_SOURCE_DIR}/tests/regress/regress_cases.c)
 target_include_directories(regress_host PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress)
 target_link_libraries(regress_host PRIVATE qs_hal qs_core qs_flags m)
+# The same cases through the fixed-point backend: the host side of the fixed presets.
+add_executable(regress_host_fixed regress_host.c ${PROJECT_SOURCE_DIR}/tests/regress/regress_cases.c)
+target_include_directories(regress_host_fixed PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress)
+target_compile_definitions(regress_host_fixed PRIVATE REGRESS_FIXED=1)
+target_link_libraries(regress_host_fixed PRIVATE qs_hal qs_core qs_flags m)
 
 qs_add_test(test_regress_format test_regress_format.c qs_hal)
 target_sources(test_regress_format PRIVATE ${PROJECT_SOURCE_DIR}/tests/regress/regress_cases.c)
@@ -32,15 +37,19 @@ if(QS_SANITIZE)
 endif()
 
 # Presets whose scalar matches this host tree (QS_SCALAR): double -> M3 (soft float) and M7
-# (FPv5-D16); float -> M4F (FPv4-SP) and the link-only M0+.
+# (FPv5-D16); float -> M4F (FPv4-SP), the link-only M0+, and the fixed-point M3 and M0
+# (their parameters and HAL are float: the host's fixed-point runner in this tree takes
+# the same constants).
 if(QS_SCALAR STREQUAL "float")
-  set(presets cortex-m4f cortex-m0plus)
+  set(presets cortex-m4f cortex-m0plus cortex-m3-fixed cortex-m0-fixed)
 else()
   set(presets cortex-m3 cortex-m7)
 endif()
 set(machine_cortex-m3 mps2-an385)
 set(machine_cortex-m4f mps2-an386)
 set(machine_cortex-m7 mps2-an500)
+set(machine_cortex-m3-fixed mps2-an385)
+set(machine_cortex-m0-fixed microbit)
 # Instruction budgets per RK4 step (the issue's), "case=limit;..." with the bench image's case
 # names; reported elsewhere. The motor-lag steps are what a flight controller always runs.
 set(budget_cortex-m4f "paper=1000;rigid=1200;paper-lag=1150;rigid-lag=1300")
@@ -56,10 +65,15 @@ foreach(preset ${presets})
     COMMAND ${CMAKE_COMMAND} -DMODE=footprint ${common} -P ${script})
   set_tests_properties(cortex-m_footprint_${preset} PROPERTIES FIXTURES_REQUIRED cm_${preset}
     LABELS "emulated;cortex-m" SKIP_REGULAR_EXPRESSION "QS_SKIP" TIMEOUT 120)
+  if(preset MATCHES "-fixed$")
+    set(host regress_host_fixed)
+  else()
+    set(host regress_host)
+  endif()
   if(machine_${preset})
     add_test(NAME emulated_regress_${preset}
       COMMAND ${CMAKE_COMMAND} -DMODE=regress ${common} -DMACHINE=${machine_${preset}}
-              -DHOST=$<TARGET_FILE:regress_host> -P ${script})
+              -DHOST=$<TARGET_FILE:${host}> -P ${script})
     set_tests_properties(emulated_regress_${preset} PROPERTIES FIXTURES_REQUIRED cm_${preset}
       LABELS "emulated;cortex-m" SKIP_REGULAR_EXPRESSION "QS_SKIP" TIMEOUT 300)
     add_test(NAME emulated_bench_${preset}

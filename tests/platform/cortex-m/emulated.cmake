@@ -159,8 +159,10 @@ endif()
 if(MODE STREQUAL "bench")
   run_qemu("${BIN}/bin/bench-${MACHINE}.elf" "-icount;shift=0" out)
   message("${out}")
-  if(NOT out MATCHES "instructions_per_tick 40\\.00")
-    message(FATAL_ERROR "SysTick calibration: not 40 instructions per tick")
+  # The image checks its calibration against its board's SysTick clock and stops with
+  # "# calibration: ..." when it does not hold.
+  if(NOT out MATCHES "instructions_per_tick [0-9]+\\.[0-9][0-9]" OR out MATCHES "# calibration:")
+    message(FATAL_ERROR "SysTick calibration failed (see the image's output above)")
   endif()
   set(failed "")
   foreach(b ${BUDGET})

@@ -13,6 +13,11 @@ int main(void)
     static char line[REGRESS_LINE_MAX];
     for (unsigned i = 0; i < REGRESS_CASE_COUNT; i++) {
         qs_err err = regress_begin(&run, i);
+        if (err == QS_ERR_NOT_FIXED) {
+            regress_skip_line(i, err, line);
+            fputs(line, stdout);
+            continue;
+        }
         if (err != QS_OK) {
             fprintf(stderr, "regress_host: cannot start case %s: %s\n", regress_case_name(i),
                     qs_strerror(err));
