@@ -1,5 +1,6 @@
 #include "qs/model_paper_q.h"
 
+#include <assert.h>
 #include <math.h>
 #include <string.h>
 
@@ -56,9 +57,12 @@ typedef struct q_wide {
 
 static QS_ALWAYS_INLINE q_wide wmul(int64_t a, int32_t m)
 {
-    const int64_t ah = a >> 32; /* |ah| < 2^31 */
-    const int64_t pl = (int64_t)((uint64_t)a & 0xffffffffu) * m; /* |.| < 2^63 */
-    const q_wide w = { ah * m + (pl >> 32), (uint32_t)((uint64_t)pl & 0xffffffffu) };
+    const int32_t ah = (int32_t)(a >> 32); /* |ah| < 2^31: the callers' bounds */
+    const uint32_t al = (uint32_t)((uint64_t)a & 0xffffffffu);
+    /* al m with al unsigned, m signed: the unsigned product less al 2^32 when m < 0 */
+    const int64_t pl = (int64_t)(qs_q_umull(al, (uint32_t)m) -
+                                 (m < 0 ? (uint64_t)al << 32 : 0u)); /* |.| < 2^63 */
+    const q_wide w = { qs_q_smull(ah, m) + (pl >> 32), (uint32_t)((uint64_t)pl & 0xffffffffu) };
     return w;
 }
 
@@ -108,6 +112,7 @@ qs_err qs_paper_q_init(qs_paper_q *m, const qs_params *p, const qs_frame *f, dou
         }
         const qs_q_k row = konst(amax);
         m->a_s[k] = row.s;
+        m->a_t[k] = row.s + 31 - (k == 0 ? QS_PQ_DV_FRAC : QS_PQ_K_FRAC);
         for (int j = 0; j < QS_ROTOR_COUNT; j++)
             m->a_m[k][j] = (int32_t)nearbyint(ldexp(a[j], row.s));
     }
@@ -118,7 +123,7 @@ qs_err qs_paper_q_init(qs_paper_q *m, const qs_params *p, const qs_frame *f, dou
     m->kz = konst((double)fm.euler.kz);
     m->jx = konst((double)fm.jx);
     m->jy = konst((double)fm.jy);
-    m->gravity = (int64_t)nearbyint(ldexp((double)fm.gravity_m_s2, QS_PQ_K_FRAC));
+    m->gravity = (int32_t)nearbyint(ldexp((double)fm.gravity_m_s2, QS_PQ_DV_FRAC));
     qs_rotor_lag lag;
     if ((err = qs_rotor_lag_init(&lag, p)) != QS_OK)
         return err;
@@ -127,29 +132,36 @@ qs_err qs_paper_q_init(qs_paper_q *m, const qs_params *p, const qs_frame *f, dou
     /* From each derivative's format to its state's, times h/2, h, h/6. */
     const double conv[G_COUNT] = {
         [G_POS] = ldexp(1.0, QS_PQ_POS_FRAC - QS_PQ_VEL_FRAC),
-        [G_VEL] = ldexp(1.0, QS_PQ_VEL_FRAC - QS_PQ_K_FRAC),
+        [G_VEL] = ldexp(1.0, QS_PQ_VEL_FRAC - QS_PQ_DV_FRAC),
         [G_ANGLE] = ANGLE_PER_RAD * ldexp(1.0, -QS_PQ_RATE_FRAC),
         [G_RATE] = ldexp(1.0, QS_PQ_RATE_FRAC - QS_PQ_K_FRAC),
-        [G_OMEGA] = ldexp(1.0, QS_PQ_OMEGA_FRAC - QS_PQ_OMEGA_K_FRAC),
+        [G_OMEGA] = ldexp(1.0, QS_PQ_OMEGA_FRAC - QS_PQ_DOMEGA_FRAC),
     };
     for (int g = 0; g < G_COUNT; g++) {
         m->half[g] = konst(conv[g] * dt_s / 2);
         m->full[g] = konst(conv[g] * dt_s);
         m->sixth[g] = konst(conv[g] * dt_s / 6);
     }
-    /* The shifts the step takes must be right shifts (and the final ones above 32 bits, as
-       its remainder arithmetic has them): they are for every vehicle with accelerations
-       below 2^20 per unit of (omega/4096)^2 and steps up to 0.1 s; refuse one beyond. */
+    /* The shifts the step takes must be right shifts of 1 to 62 bits: they are for every
+       vehicle with accelerations below 2^20 per unit of (omega/4096)^2 and steps up to
+       0.1 s; refuse one beyond. */
     for (int r = 0; r < 4; r++)
-        if (m->a_s[r] + 31 - QS_PQ_K_FRAC < 1)
+        if (m->a_t[r] < 1 || m->a_t[r] > 62)
             return QS_ERR_RANGE;
     const qs_q_k *all[] = { &m->kx, &m->ky, &m->kz, &m->jx, &m->jy };
     const int d[] = { 2 * QS_PQ_RATE_FRAC - QS_PQ_K_FRAC, QS_PQ_RATE_FRAC + 17 - QS_PQ_K_FRAC };
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
-        if (all[i]->m != 0 && all[i]->s + d[i < 3 ? 0 : 1] < 1)
+        if (all[i]->m != 0 && (all[i]->s + d[i < 3 ? 0 : 1] < 1 || all[i]->s + d[i < 3 ? 0 : 1] > 94))
+            return QS_ERR_RANGE;
+    const qs_q_k *lag_k[] = { &m->rate_up, &m->rate_down };
+    for (int i = 0; i < 2; i++)
+        if (lag_k[i]->m != 0 &&
+            (lag_k[i]->s + QS_PQ_OMEGA_FRAC - QS_PQ_DOMEGA_FRAC < 1 ||
+             lag_k[i]->s + QS_PQ_OMEGA_FRAC - QS_PQ_DOMEGA_FRAC > 62))
             return QS_ERR_RANGE;
     for (int g = 0; g < G_COUNT; g++)
-        if (m->half[g].s < 1 || m->full[g].s < 1 || m->sixth[g].s <= 32)
+        if (m->half[g].s < 1 || m->full[g].s < 1 || m->sixth[g].s < 1 || m->half[g].s > 62 ||
+            m->full[g].s > 62 || m->sixth[g].s > 62 || (g == G_RATE && m->sixth[g].s <= 32))
             return QS_ERR_RANGE;
     return QS_OK;
 }
@@ -189,6 +201,18 @@ typedef struct q_rotors {
     qs_q_k rate[QS_ROTOR_COUNT];
 } q_rotors;
 
+/* round(p 2^-s), halves up, 1 <= s <= 62 (p's bounds: the callers'). */
+static QS_ALWAYS_INLINE int64_t rshr(int64_t p, int s)
+{
+    return (p + ((int64_t)1 << (s - 1))) >> s;
+}
+
+/* round(a k 2^-d) for a within int32: one 32 x 32 -> 64 product (qs_q_smull). */
+static QS_ALWAYS_INLINE int64_t mulk32(int32_t a, qs_q_k k, int d)
+{
+    return rshr(qs_q_smull(a, k.m), k.s + d);
+}
+
 /*
  * f(x), term by term as paper_body and paper_rotors (model_paper.c):
  *   dx = vx, dvx = (U1/M) sin(theta) sin(phi), dvy = (U1/M) sin(theta) cos(phi),
@@ -196,28 +220,38 @@ typedef struct q_rotors {
  *   ddphi = U2/Ix + kx dtheta dpsi - jx dtheta w                          eq. (10)
  *   ddtheta = U3/Iy + ky dphi dpsi + jy dphi w,  ddpsi = U4/Iz + kz dphi dtheta  (11)
  *   domega_i = (cmd_i - omega_i) / tau
- * The derivatives are 64-bit, 40 fraction bits (30 for the rotors'): a derivative that
- * holds still (a constant torque) would otherwise be rounded the same way at every stage,
- * a bias no remainder can carry; at 2^-40 it is far below the floating-point model's own.
+ * in the 32-bit derivative formats (model_paper_q.h). The mixer's U / (M, I) are rounded
+ * with error feedback, per RK4 stage (stage): what a rounding leaves is added to the same
+ * stage's sum of the next step, so a constant torque's rounding averages out instead of
+ * adding the same bias every step (without it, the chaotic paper-esc-pwm tumble drifted
+ * 0.1 rad in 10 s).
  */
-static void deriv(const qs_paper_q *m, const int32_t *x, const q_rotors *in, int64_t *k)
+static void deriv(qs_paper_q *m, const int32_t *x, const q_rotors *in, int stage, int32_t *k,
+                  int64_t *kr)
 {
-    /* The mixer: U_k / (M, I) = sum_j a_kj r_j^2, r = omega / 4096 (Q0.31: omega's
-       Q12.19 bits); rows shifted to Q40. */
-    int32_t sq[QS_ROTOR_COUNT]; /* < 2^31: each 32 x 32 -> 64 multiply-accumulate below */
+    qs_q_status *st = &m->status;
+    /* The mixer: U_r / (M, I) = sum_j a_rj r_j^2, r = omega / 4096 (Q0.31: omega's Q12.19
+       bits), each row's wide sum shifted to its format once. */
+    int32_t sq[QS_ROTOR_COUNT]; /* < 2^31 */
     int64_t w = 0;
     for (int j = 0; j < QS_ROTOR_COUNT; j++) {
-        const int64_t om = x[QS_PAPER_OMEGA1 + j];
-        sq[j] = (int32_t)((om * om + ((int64_t)1 << 30)) >> 31);
-        w += m->spin[j] * om;
+        const int32_t om = x[QS_PAPER_OMEGA1 + j];
+        sq[j] = (int32_t)rshr(qs_q_smull(om, om), 31);
+        w += m->spin[j] * (int64_t)om;
     }
-    int64_t u[4];
+    int64_t ur[3]; /* U2/Ix, U3/Iy, U4/Iz in Q23.40 */
+    int32_t a_thrust = 0; /* U1 / M, Q11.20 */
     for (int r = 0; r < 4; r++) {
-        int64_t acc = 0;
+        int64_t acc = m->mix_res[stage][r];
         for (int j = 0; j < QS_ROTOR_COUNT; j++)
-            acc += (int64_t)m->a_m[r][j] * sq[j];
-        const int t = m->a_s[r] + 31 - QS_PQ_K_FRAC; /* >= 1: qs_paper_q_init */
-        u[r] = (acc + ((int64_t)1 << (t - 1))) >> t;
+            acc += qs_q_smull(m->a_m[r][j], sq[j]); /* each < 2^60, the four < 2^62 */
+        const int t = m->a_t[r];
+        const int64_t q = rshr(acc, t);
+        m->mix_res[stage][r] = acc - q * ((int64_t)1 << t);
+        if (r == 0)
+            a_thrust = qs_q_sat32(q, st);
+        else
+            ur[r - 1] = q;
     }
     /* w (Q12.19 sum, below 2^33) as Q14.17 for the gyroscopic products */
     const int32_t w17 = (int32_t)((w + 2) >> 2);
@@ -226,31 +260,33 @@ static void deriv(const qs_paper_q *m, const int32_t *x, const q_rotors *in, int
     qs_q_sincos((qs_q_angle)x[QS_PAPER_PHI], &s_phi, &c_phi);
     qs_q_sincos((qs_q_angle)x[QS_PAPER_THETA], &s_theta, &c_theta);
 
-    const int64_t a_thrust = u[0];
-    const int64_t a_tilt = wshr(wmul(a_thrust, s_theta), 30);
+    const int32_t a_tilt = qs_q_sat32(rshr(qs_q_smull(a_thrust, s_theta), 30), st);
     k[QS_PAPER_X] = x[QS_PAPER_VX];
     k[QS_PAPER_Y] = x[QS_PAPER_VY];
     k[QS_PAPER_Z] = x[QS_PAPER_VZ];
-    k[QS_PAPER_VX] = wshr(wmul(a_tilt, s_phi), 30);
-    k[QS_PAPER_VY] = wshr(wmul(a_tilt, c_phi), 30);
-    k[QS_PAPER_VZ] = wshr(wmul(a_thrust, c_theta), 30) - m->gravity;
+    k[QS_PAPER_VX] = (int32_t)rshr(qs_q_smull(a_tilt, s_phi), 30);
+    k[QS_PAPER_VY] = (int32_t)rshr(qs_q_smull(a_tilt, c_phi), 30);
+    k[QS_PAPER_VZ] =
+        qs_q_sat32(rshr(qs_q_smull(a_thrust, c_theta), 30) - (int64_t)m->gravity, st);
 
-    const int64_t dphi = x[QS_PAPER_DPHI], dtheta = x[QS_PAPER_DTHETA], dpsi = x[QS_PAPER_DPSI];
+    const int32_t dphi = x[QS_PAPER_DPHI], dtheta = x[QS_PAPER_DTHETA], dpsi = x[QS_PAPER_DPSI];
     k[QS_PAPER_PHI] = dphi;
     k[QS_PAPER_THETA] = dtheta;
     k[QS_PAPER_PSI] = dpsi;
-    /* k times two rates (Q6.25 each: Q50, 10 bits over Q40); J/I times a rate and w
-       (Q6.25 x Q14.17: Q42, 2 bits over). Each product whole, rounded once. */
+    /* k times two rates (Q6.25 each: Q50, exact in 64 bits), J/I times a rate and w (Q6.25
+       x Q14.17: Q42); each by its constant in 32-bit halves (wmul), rounded once. */
     const int d_kk = 2 * QS_PQ_RATE_FRAC - QS_PQ_K_FRAC;
     const int d_jw = QS_PQ_RATE_FRAC + 17 - QS_PQ_K_FRAC;
-    k[QS_PAPER_DPHI] = u[1] + mulk(dtheta * dpsi, m->kx, d_kk) - mulk(dtheta * w17, m->jx, d_jw);
-    k[QS_PAPER_DTHETA] = u[2] + mulk(dphi * dpsi, m->ky, d_kk) + mulk(dphi * w17, m->jy, d_jw);
-    k[QS_PAPER_DPSI] = u[3] + mulk(dphi * dtheta, m->kz, d_kk);
-    /* The lag: (cmd - omega) (Q12.19) / tau -> Q30. */
+    kr[0] = ur[0] + mulk(qs_q_smull(dtheta, dpsi), m->kx, d_kk) -
+            mulk(qs_q_smull(dtheta, w17), m->jx, d_jw);
+    kr[1] = ur[1] + mulk(qs_q_smull(dphi, dpsi), m->ky, d_kk) +
+            mulk(qs_q_smull(dphi, w17), m->jy, d_jw);
+    kr[2] = ur[2] + mulk(qs_q_smull(dphi, dtheta), m->kz, d_kk);
+    /* The lag: (cmd - omega) (Q12.19, the difference within int32) / tau -> Q20.11. */
     for (int j = 0; j < QS_ROTOR_COUNT; j++)
-        k[QS_PAPER_OMEGA1 + j] =
-            mulk((int64_t)in->cmd[j] - x[QS_PAPER_OMEGA1 + j], in->rate[j],
-                 QS_PQ_OMEGA_FRAC - QS_PQ_OMEGA_K_FRAC);
+        k[QS_PAPER_OMEGA1 + j] = qs_q_sat32(
+            mulk32(in->cmd[j] - x[QS_PAPER_OMEGA1 + j], in->rate[j],
+                   QS_PQ_OMEGA_FRAC - QS_PQ_DOMEGA_FRAC), st);
 }
 
 /* As qs_rotor_lag_prepare: each rotor's rate for the step; an ideal motor snaps. */
@@ -268,83 +304,85 @@ static void prepare(const qs_paper_q *m, int32_t *x, const int32_t cmd[QS_ROTOR_
 }
 
 void qs_paper_q_deriv(const qs_paper_q *m, const int32_t x[QS_PAPER_NX],
-                      const int32_t cmd[QS_ROTOR_COUNT], int64_t dxdt[QS_PAPER_NX])
+                      const int32_t cmd[QS_ROTOR_COUNT], int32_t dxdt[QS_PAPER_NX])
 {
+    /* On a copy: the error feedback's residuals are the step's, not touched here. */
+    static_assert(sizeof(qs_paper_q) < 4096, "qs_paper_q on the stack");
+    qs_paper_q c = *m;
+    memset(c.mix_res, 0, sizeof c.mix_res);
     int32_t xs[QS_PAPER_NX];
     memcpy(xs, x, sizeof xs);
     q_rotors in;
-    prepare(m, xs, cmd, &in);
-    deriv(m, x, &in, dxdt);
-}
-
-/* x + d, saturating; angles wrap (their bits add modulo 2^32). */
-static inline int32_t advance(int g, int32_t x, int64_t d, qs_q_status *st)
-{
-    if (g == G_ANGLE)
-        return (int32_t)((uint32_t)x + (uint32_t)(uint64_t)d); /* d < pi a step: exact */
-    return qs_q_sat32((int64_t)x + d, st);
-}
-
-/* round(a k), a within int32 (a state's own value): one 32 x 32 -> 64 product. */
-static QS_ALWAYS_INLINE int64_t mulk32(int64_t a, qs_q_k k)
-{
-    return ((int64_t)(int32_t)a * k.m + ((int64_t)1 << (k.s - 1))) >> k.s;
-}
-
-/* x + c k per state, by groups (the state's order pairs x, vx ... phi, dphi ...); the
-   positions' and angles' k are states (int32): the short product. */
-static void stage(qs_paper_q *m, const int32_t *x, const int64_t *k, const qs_q_k *c,
-                  int32_t *xt)
-{
-    qs_q_status *st = &m->status;
-    for (int i = 0; i < 6; i += 2) {
-        xt[i] = qs_q_sat32(x[i] + mulk32(k[i], c[G_POS]), st);
-        xt[i + 1] = qs_q_sat32(x[i + 1] + mulk(k[i + 1], c[G_VEL], 0), st);
-        xt[6 + i] = (int32_t)((uint32_t)x[6 + i] + (uint32_t)mulk32(k[6 + i], c[G_ANGLE]));
-        xt[7 + i] = qs_q_sat32(x[7 + i] + mulk(k[7 + i], c[G_RATE], 0), st);
-    }
-    for (int i = QS_PAPER_OMEGA1; i < QS_PAPER_NX; i++)
-        xt[i] = qs_q_sat32(x[i] + mulk(k[i], c[G_OMEGA], 0), st);
+    prepare(&c, xs, cmd, &in);
+    int64_t kr[3];
+    deriv(&c, x, &in, 0, dxdt, kr);
+    for (int r = 0; r < 3; r++) /* the rates' k in Q15.16 here (the step keeps Q23.40) */
+        dxdt[QS_PAPER_DPHI + 2 * r] = qs_q_sat32(rshr(kr[r], QS_PQ_K_FRAC - QS_PQ_DRATE_FRAC), &c.status);
 }
 
 /*
- * RK4 (qs/rk4.h): x + h/6 (k1 + 2 k2 + 2 k3 + k4), the stage sum in 64 bits and one
- * rounding, whose remainder is carried into the next step (m->rem): an increment of a
- * fraction of the last place would otherwise be rounded the same way every step.
+ * RK4 (qs/rk4.h): x + h/6 (k1 + 2 k2 + 2 k3 + k4). Each stage's state x + c k (c = h/2,
+ * h/2, h in the group's units) from one 32 x 32 -> 64 product; the step's sum of the k
+ * times h/6 and h/3 accumulated exact in 64 bits, rounded once with the remainder carried
+ * into the next step (m->rem): an increment of a fraction of the last place would
+ * otherwise be rounded the same way every step.
  */
 void qs_paper_q_step(qs_paper_q *m, const int32_t cmd[QS_ROTOR_COUNT])
 {
+    qs_q_status *st = &m->status;
     q_rotors in;
     prepare(m, m->x, cmd, &in);
-    int64_t k[QS_PAPER_NX], acc[QS_PAPER_NX];
-    int32_t xt[QS_PAPER_NX];
-    deriv(m, m->x, &in, k);
+    int64_t acc[QS_PAPER_NX], accr[3] = { 0, 0, 0 }, kr[3];
+    int32_t k[QS_PAPER_NX], xt[QS_PAPER_NX];
     for (int i = 0; i < QS_PAPER_NX; i++)
-        acc[i] = k[i];
-    stage(m, m->x, k, m->half, xt);
-    deriv(m, xt, &in, k);
-    for (int i = 0; i < QS_PAPER_NX; i++)
-        acc[i] += 2 * k[i];
-    stage(m, m->x, k, m->half, xt);
-    deriv(m, xt, &in, k);
-    for (int i = 0; i < QS_PAPER_NX; i++)
-        acc[i] += 2 * k[i];
-    stage(m, m->x, k, m->full, xt);
-    deriv(m, xt, &in, k);
+        acc[i] = m->rem[i];
+    const int32_t *xs = m->x;
+    for (int s = 0; s < 4; s++) {
+        deriv(m, xs, &in, s, k, kr);
+        const int32_t wt = s == 0 || s == 3 ? 1 : 2; /* k1 + 2 k2 + 2 k3 + k4 */
+        for (int i = 0; i < QS_PAPER_NX; i++)
+            if (group_of[i] != G_RATE)
+                acc[i] += qs_q_smull(k[i], wt * m->sixth[group_of[i]].m);
+        for (int r = 0; r < 3; r++)
+            accr[r] += wt * kr[r]; /* |kr| < 2^54 */
+        if (s == 3)
+            break;
+        const qs_q_k *c = s < 2 ? m->half : m->full;
+        for (int i = 0; i < QS_PAPER_NX; i++) {
+            const int g = group_of[i];
+            if (g == G_ANGLE) { /* d < pi: the bits add modulo 2^32 */
+                const int64_t d = mulk32(k[i], c[g], 0);
+                xt[i] = (int32_t)((uint32_t)m->x[i] + (uint32_t)(uint64_t)d);
+            } else {
+                const int64_t d =
+                    g == G_RATE ? mulk(kr[(i - QS_PAPER_DPHI) / 2], c[g], 0) : mulk32(k[i], c[g], 0);
+                xt[i] = qs_q_sat32((int64_t)m->x[i] + d, st);
+            }
+        }
+        xs = xt;
+    }
     for (int i = 0; i < QS_PAPER_NX; i++) {
-        acc[i] += k[i];
         const int g = group_of[i];
-        const qs_q_k c = m->sixth[g];
-        /* T = acc c + rem; d = round(T / 2^s); rem = T - d 2^s, |rem| <= 2^(s-1) (s > 32:
-           qs_paper_q_init), carried. In 32-bit halves as wmul's. */
-        q_wide t = wmul(acc[i], c.m);
-        const int64_t r = m->rem[i];
-        const uint64_t lo = (uint64_t)t.lo + ((uint64_t)r & 0xffffffffu);
-        t.hi += (r >> 32) + (int64_t)(lo >> 32);
-        t.lo = (uint32_t)(lo & 0xffffffffu);
-        const int64_t d = wshr(t, c.s);
-        m->rem[i] = (t.hi - d * ((int64_t)1 << (c.s - 32))) * ((int64_t)1 << 32) + t.lo;
-        m->x[i] = advance(g, m->x[i], d, &m->status);
+        const int sh = m->sixth[g].s;
+        int64_t d;
+        if (g == G_RATE) {
+            /* T = accr c + rem; d = round(T / 2^s); rem = T - d 2^s, |rem| <= 2^(s-1)
+               (s > 32: qs_paper_q_init), in 32-bit halves as wmul's. */
+            q_wide t = wmul(accr[(i - QS_PAPER_DPHI) / 2], m->sixth[g].m);
+            const int64_t r = m->rem[i];
+            const uint64_t lo = (uint64_t)t.lo + ((uint64_t)r & 0xffffffffu);
+            t.hi += (r >> 32) + (int64_t)(lo >> 32);
+            t.lo = (uint32_t)(lo & 0xffffffffu);
+            d = wshr(t, sh);
+            m->rem[i] = (t.hi - d * ((int64_t)1 << (sh - 32))) * ((int64_t)1 << 32) + t.lo;
+        } else {
+            d = rshr(acc[i], sh);
+            m->rem[i] = acc[i] - d * ((int64_t)1 << sh);
+        }
+        if (g == G_ANGLE)
+            m->x[i] = (int32_t)((uint32_t)m->x[i] + (uint32_t)(uint64_t)d);
+        else
+            m->x[i] = qs_q_sat32((int64_t)m->x[i] + d, st);
     }
     m->steps++;
     if (m->status.saturated && m->saturated_step == 0)

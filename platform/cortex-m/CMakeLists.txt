@@ -43,8 +43,9 @@ set(QS_CM_PAPER_FLAGS "-O2" CACHE STRING "Extra flags for core/src/model_paper.c
 set(QS_CM_RIGID_FLAGS "-O2" CACHE STRING "Extra flags for core/src/model_rigid.c in cross builds")
 separate_arguments(_paper_flags UNIX_COMMAND "${QS_CM_PAPER_FLAGS}")
 separate_arguments(_rigid_flags UNIX_COMMAND "${QS_CM_RIGID_FLAGS}")
-set_property(SOURCE ${PROJECT_SOURCE_DIR}/core/src/model_paper.c DIRECTORY ${PROJECT_SOURCE_DIR}/core APPEND PROPERTY
-  COMPILE_OPTIONS ${_paper_flags})
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/core/src/model_paper.c
+  ${PROJECT_SOURCE_DIR}/core/src/model_paper_q.c ${PROJECT_SOURCE_DIR}/core/src/fixed.c
+  DIRECTORY ${PROJECT_SOURCE_DIR}/core APPEND PROPERTY COMPILE_OPTIONS ${_paper_flags})
 set_property(SOURCE ${PROJECT_SOURCE_DIR}/core/src/model_rigid.c DIRECTORY ${PROJECT_SOURCE_DIR}/core APPEND PROPERTY
   COMPILE_OPTIONS ${_rigid_flags})
 

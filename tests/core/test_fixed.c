@@ -322,6 +322,24 @@ static long double angle_err(qs_q_angle got, long double ref_units)
     return fabsl(e);
 }
 
+/* The Cortex-M0's widening products from 16-bit parts against the host's own 64-bit
+   products: edges (0, +-1, the halves' borders, INT32_MIN and MAX) and 200,000 random pairs. */
+static void test_widening(void)
+{
+    static const int32_t edge[] = { 0, 1, -1, 0xffff, 0x10000, -0x10000, -0xffff, 0x7fff,
+                                    0x8000, -0x8000, INT32_MAX, INT32_MIN, INT32_MIN + 1,
+                                    0x7fff0000, (int32_t)0x80008000u, 0x12345678 };
+    const int ne = (int)(sizeof edge / sizeof edge[0]);
+    int bad = 0;
+    for (int i = 0; i < ne + 200000; i++) {
+        const int32_t a = i < ne * ne ? edge[i % ne] : (int32_t)lcg32();
+        const int32_t b = i < ne * ne ? edge[i / ne] : (int32_t)lcg32();
+        bad += qs_q_smull_parts_(a, b) != (int64_t)a * b;
+        bad += qs_q_umull_parts_((uint32_t)a, (uint32_t)b) != (uint64_t)(uint32_t)a * (uint32_t)b;
+    }
+    QS_CHECK(bad == 0);
+}
+
 static void test_angle(void)
 {
     unsigned f;
@@ -852,6 +870,7 @@ int main(void)
     test_saturation();
     test_sticky();
     test_mul();
+    test_widening();
     test_conv();
     printf("test_fixed: sat/add/sub/mul/conversions %.2f s\n", seconds_since(t0));
     t0 = clock();

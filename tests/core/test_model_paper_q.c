@@ -30,19 +30,19 @@ static double uniform(double lo, double hi)
 }
 
 /* A fixed-point derivative in SI: the group's format (model_paper_q.h). */
-static double k_si(int i, int64_t k)
+static double k_si(int i, int32_t k)
 {
     if (i >= QS_PAPER_OMEGA1)
-        return ldexp((double)k, -QS_PQ_OMEGA_K_FRAC);
+        return ldexp((double)k, -QS_PQ_DOMEGA_FRAC);
     switch (i) {
     case QS_PAPER_X: case QS_PAPER_Y: case QS_PAPER_Z:
         return ldexp((double)k, -QS_PQ_VEL_FRAC);
     case QS_PAPER_VX: case QS_PAPER_VY: case QS_PAPER_VZ:
-        return ldexp((double)k, -QS_PQ_K_FRAC);
+        return ldexp((double)k, -QS_PQ_DV_FRAC);
     case QS_PAPER_PHI: case QS_PAPER_THETA: case QS_PAPER_PSI:
         return ldexp((double)k, -QS_PQ_RATE_FRAC);
     default:
-        return ldexp((double)k, -QS_PQ_K_FRAC);
+        return ldexp((double)k, -QS_PQ_DRATE_FRAC);
     }
 }
 
@@ -81,7 +81,7 @@ static void test_terms(const char *preset)
         double xq[QS_PAPER_NX];
         qs_paper_q_get_state(&q, xq); /* both at the same, representable state */
         int32_t cq[QS_ROTOR_COUNT];
-        int64_t k[QS_PAPER_NX];
+        int32_t k[QS_PAPER_NX];
         qs_scalar xs[QS_PAPER_NX], cs[QS_ROTOR_COUNT], kd[QS_PAPER_NX];
         for (int j = 0; j < QS_ROTOR_COUNT; j++) {
             cq[j] = qs_paper_q_omega(cmd[j], &q.status);
@@ -104,20 +104,23 @@ static void test_terms(const char *preset)
     printf("%-12s worst |f_q - f|: dpos %.2g m/s, dvel %.2g m/s^2, dangle %.2g rad/s, drate "
            "%.2g rad/s^2, domega %.2g rad/s^2\n",
            preset, worst[0], worst[1], worst[2], worst[3], worst[4]);
-    /* The bounds: sin/cos to their last place (2^-30) of accelerations up to 60 m/s^2; the
-       constants' 28 bits (2^-29 relative) of paper-table1's Euler term, |kx| 90 by two 12
-       rad/s rates, 13,000 rad/s^2, and of the lag's (cmd - omega) / tau, up to 1.4e5
-       rad/s^2; and a float build's own rounding (6e-8 relative) of the same. */
+    /* The bounds: each derivative's own last place (dv Q11.20 rounded twice on its way
+       through (U1/M) sin(theta), 2 x 4.8e-7; domega Q20.11, 2.4e-4), sin/cos to theirs
+       (2^-30) of accelerations up to 60 m/s^2; the constants' 28 bits (2^-29 relative) of
+       paper-table1's Euler term, |kx| 90 by two 12 rad/s rates, 13,000 rad/s^2 (the rates'
+       derivative is kept in Q23.40 by the step, given here in Q15.16: 7.6e-6), and of the
+       lag's (cmd - omega) / tau, up to 1.4e5 rad/s^2 (2.6e-4); and a float build's own
+       rounding (6e-8 relative) of the same. */
 #if QS_SCALAR_FLOAT
     const double fl = 1.0;
 #else
     const double fl = 0.0;
 #endif
     QS_CHECK(worst[0] <= ldexp(1, -QS_PQ_VEL_FRAC) + fl * 4e-6);
-    QS_CHECK(worst[1] <= 2e-7 + fl * 2e-5);
+    QS_CHECK(worst[1] <= 2e-6 + fl * 2e-5);
     QS_CHECK(worst[2] <= ldexp(1, -QS_PQ_RATE_FRAC) + fl * 4e-6);
     QS_CHECK(worst[3] <= 3e-5 + fl * 4e-3);
-    QS_CHECK(worst[4] <= 3e-4 + fl * 2e-2);
+    QS_CHECK(worst[4] <= 6e-4 + fl * 2e-2);
 }
 
 /* An angle's difference, wrapped into (-pi, pi]. */

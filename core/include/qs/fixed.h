@@ -91,6 +91,52 @@ static inline int32_t qs_q_sub(int32_t a, int32_t b, qs_q_status *st)
 }
 
 /*
+ * a b exactly, 32 x 32 -> 64 bits, signed and unsigned. One smull / umull on the M3 and up.
+ * ARMv6-M (M0, M0+) multiplies only 32 x 32 -> 32, and GCC calls libgcc's __aeabi_lmul, a
+ * 64 x 64 product, for a widening one; the _parts_ forms build it from four 16 x 16
+ * products (a = ah 2^16 + al, ah signed, al unsigned; every partial fits 32 bits), the
+ * same bits at about half that cost. Both forms are defined everywhere, so the host tests
+ * compare them.
+ */
+static inline int64_t qs_q_smull_parts_(int32_t a, int32_t b)
+{
+    const int32_t ah = a >> 16, bh = b >> 16; /* arithmetic shifts (model_paper_q.c) */
+    const uint32_t al = (uint32_t)a & 0xffffu, bl = (uint32_t)b & 0xffffu;
+    /* |ah bh| <= 2^30, |ah bl| and |al bh| < 2^31, al bl < 2^32: the sum modulo 2^64 */
+    uint64_t r = (uint64_t)(int64_t)(ah * bh) << 32;
+    r += (uint64_t)(int64_t)(ah * (int32_t)bl) << 16;
+    r += (uint64_t)(int64_t)((int32_t)al * bh) << 16;
+    r += (uint64_t)(al * bl);
+    return (int64_t)r;
+}
+
+static inline uint64_t qs_q_umull_parts_(uint32_t a, uint32_t b)
+{
+    const uint32_t ah = a >> 16, bh = b >> 16, al = a & 0xffffu, bl = b & 0xffffu;
+    const uint32_t mid1 = ah * bl, mid2 = al * bh; /* each < 2^32 */
+    return ((uint64_t)(ah * bh) << 32) + ((uint64_t)mid1 << 16) + ((uint64_t)mid2 << 16) +
+           (uint64_t)(al * bl);
+}
+
+static inline int64_t qs_q_smull(int32_t a, int32_t b)
+{
+#if defined(__ARM_ARCH_6M__)
+    return qs_q_smull_parts_(a, b);
+#else
+    return (int64_t)a * b;
+#endif
+}
+
+static inline uint64_t qs_q_umull(uint32_t a, uint32_t b)
+{
+#if defined(__ARM_ARCH_6M__)
+    return qs_q_umull_parts_(a, b);
+#else
+    return (uint64_t)a * b;
+#endif
+}
+
+/*
  * a b 2^-shift rounded half up: floor((a b + 2^(shift-1)) / 2^shift), from the exact
  * 64-bit product, then clamped (QS_Q_ST_MUL). Q(fa) x Q(fb) -> Q(fa + fb - shift).
  * Rounding: to nearest; exact halves go toward +infinity for either sign of the product

@@ -13,14 +13,15 @@
  *   angles phi, theta, psi       binary angle      any (2^32 = 2 pi)  1.5e-9 rad
  *   angle rates                  Q6.25   rad/s     +-64 rad/s         3.0e-8 rad/s
  *   rotor speeds                 Q12.19  rad/s     +-4096 rad/s       1.9e-6 rad/s
- *   derivatives, in int64 (the stages' k):
- *   acceleration (dv)            Q23.40  m/s^2     +-8.4e6 m/s^2      9.1e-13 m/s^2
- *   angular acceleration         Q23.40  rad/s^2   +-8.4e6 rad/s^2    9.1e-13 rad/s^2
- *   rotor acceleration           Q33.30  rad/s^2   +-8.6e9 rad/s^2    9.3e-10 rad/s^2
+ *   derivatives (the stages' k), int32:
+ *   acceleration (dv)            Q11.20  m/s^2     +-2048 m/s^2       9.5e-7 m/s^2
+ *   angular acceleration         Q15.16  rad/s^2   +-32768 rad/s^2    1.5e-5 rad/s^2
+ *   rotor acceleration           Q20.11  rad/s^2   +-1.05e6 rad/s^2   4.9e-4 rad/s^2
  *   (dpos, dangle: the velocity's and the rates' own formats, exact)
  *   intermediates:
  *   sin, cos                     Q1.30             +-1                9.3e-10
- *   U1 / M, U2/Ix, U3/Iy, U4/Iz  Q23.40 (int64)    as the derivatives
+ *   U1 / M; U2/Ix, U3/Iy, U4/Iz  Q11.20; Q15.16    as the derivatives (error feedback)
+ *   (U1/M) sin(theta)            Q11.20  m/s^2     as dv
  *   w (signed rotor-speed sum)   Q14.17  rad/s     +-16384 rad/s
  *   (omega / 4096)^2             Q0.31             [0, 1)
  *   products of two rates        Q12.19  rad^2/s^2 +-4096 rad^2/s^2
@@ -54,8 +55,10 @@
 #define QS_PQ_VEL_FRAC 23
 #define QS_PQ_RATE_FRAC 25
 #define QS_PQ_OMEGA_FRAC 19
-#define QS_PQ_K_FRAC 40       /* the derivatives of velocity and rates (64-bit) */
-#define QS_PQ_OMEGA_K_FRAC 30 /* the rotors' (64-bit) */
+#define QS_PQ_DV_FRAC 20     /* the derivatives: of velocity (Q11.20 m/s^2) */
+#define QS_PQ_DRATE_FRAC 16  /* of the rates as qs_paper_q_deriv gives them (Q15.16 rad/s^2) */
+#define QS_PQ_K_FRAC 40      /* ... and as the step keeps them (int64, Q23.40 rad/s^2) */
+#define QS_PQ_DOMEGA_FRAC 11 /* of the rotor speeds (Q20.11 rad/s^2) */
 
 /* A constant m 2^-s of 28 significant bits (m in [2^28, 2^29) but for 0). */
 typedef struct qs_q_k {
@@ -67,14 +70,17 @@ typedef struct qs_paper_q {
     /* Mixer rows: U_k = sum_j a[k][j] (omega_j / 4096)^2, one shift per row. */
     int32_t a_m[4][QS_ROTOR_COUNT];
     int32_t a_s[4];
+    int32_t a_t[4];                    /* each row's shift to its derivative format */
     int32_t spin[QS_ROTOR_COUNT];      /* +1 ccw, -1 cw */
     qs_q_k kx, ky, kz, jx, jy;        /* Euler coupling, Jr / I */
-    int64_t gravity;                   /* Q23.40 m/s^2 */
+    int32_t gravity;                   /* Q11.20 m/s^2 */
     qs_q_k rate_up, rate_down;         /* 1 / tau_up, 1 / tau_down (1/s); m 0: ideal */
     /* RK4: h/2, h and h/6 per state group, from its derivative's format to its own. */
     qs_q_k half[5], full[5], sixth[5];
     int32_t x[QS_PAPER_NX];            /* the state, formats above (angles: their bits) */
     int64_t rem[QS_PAPER_NX];          /* RK4's rounding remainders, carried (qs_paper_q_step) */
+    int64_t mix_res[4][4];             /* the mixer's rounding residuals per RK4 stage and
+                                          row, fed back (model_paper_q.c, deriv) */
     uint64_t steps;
     qs_q_status status;                /* sticky: any saturation since init */
     uint64_t saturated_step;           /* the first step that saturated (0: none) */
@@ -98,11 +104,11 @@ void qs_paper_q_get_state(const qs_paper_q *m, double x[QS_PAPER_NX]);
 int32_t qs_paper_q_omega(double omega_rad_s, qs_q_status *st);
 
 /* dxdt = f(x) in the derivative formats (dpos: velocity's Q8.23, dangle: the rates' Q6.25,
-   dv and drates Q23.40, domega Q33.30), with
-   the rotors' commands cmd (Q12.19); for the tests that tie it term by term to
+   dv Q11.20, drates Q15.16, domega Q20.11), with the rotors' commands cmd (Q12.19),
+   without error feedback (a step's own); for the tests that tie it term by term to
    qs_paper_deriv. */
 void qs_paper_q_deriv(const qs_paper_q *m, const int32_t x[QS_PAPER_NX],
-                      const int32_t cmd[QS_ROTOR_COUNT], int64_t dxdt[QS_PAPER_NX]);
+                      const int32_t cmd[QS_ROTOR_COUNT], int32_t dxdt[QS_PAPER_NX]);
 
 /* One RK4 step of dt with the rotors' commands cmd (Q12.19). */
 void qs_paper_q_step(qs_paper_q *m, const int32_t cmd[QS_ROTOR_COUNT]);
