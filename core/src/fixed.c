@@ -128,6 +128,12 @@ static const uint32_t qs_q_sin_tab_[129] = {
 /* 2^32 / 6 rounded. */
 #define QS_Q_SIXTH32_ UINT64_C(715827883)
 
+/* u s exactly, u unsigned and s signed: the unsigned product less u 2^32 when s < 0. */
+static inline int64_t mul_us(uint32_t u, int32_t s)
+{
+    return (int64_t)(qs_q_umull(u, (uint32_t)s) - (s < 0 ? (uint64_t)u << 32 : 0u));
+}
+
 void qs_q_sincos(qs_q_angle a, int32_t *s_q30, int32_t *c_q30)
 {
     /*
@@ -143,16 +149,21 @@ void qs_q_sincos(qs_q_angle a, int32_t *s_q30, int32_t *c_q30)
     const uint32_t u = a & UINT32_C(0x3fffffff);
     const uint32_t i = (u + (UINT32_C(1) << 22)) >> 23;
     const int32_t d = (int32_t)u - (int32_t)(i << 23);
-    const int32_t r = (int32_t)qs_q_asr64_((int64_t)d * QS_Q_TWOPI26_ + (INT64_C(1) << 19), 20);
-    const uint32_t r2 = (uint32_t)((uint64_t)((int64_t)r * r + (INT64_C(1) << 30)) >> 31);
-    const uint32_t r2_6 = (uint32_t)(((uint64_t)r2 * QS_Q_SIXTH32_) >> 32);     /* Q45 */
-    const int32_t sin_d = r - (int32_t)qs_q_asr64_((int64_t)r * r2_6, 45);       /* Q38 */
-    const uint32_t vers_d = r2 - (uint32_t)(((uint64_t)r2 * r2_6) >> 46);        /* Q46 */
+    /* Every product 32 x 32 -> 64 (qs_q_smull / qs_q_umull: one instruction on the M3, 16-bit
+       parts on the M0); r2 < 1.3e9 and r2_6 < 2^31 fit int32; cv, sv (Q31, up to 2^31) by
+       a signed value: mul_us. */
+    const int32_t r = (int32_t)qs_q_asr64_(qs_q_smull(d, (int32_t)QS_Q_TWOPI26_) + (INT64_C(1) << 19), 20);
+    const uint32_t r2 = (uint32_t)((uint64_t)(qs_q_smull(r, r) + (INT64_C(1) << 30)) >> 31);
+    const uint32_t r2_6 = (uint32_t)(qs_q_umull(r2, (uint32_t)QS_Q_SIXTH32_) >> 32);   /* Q45 */
+    const int32_t sin_d = r - (int32_t)qs_q_asr64_(qs_q_smull(r, (int32_t)r2_6), 45);  /* Q38 */
+    const uint32_t vers_d = r2 - (uint32_t)(qs_q_umull(r2, r2_6) >> 46);               /* Q46 */
     const uint32_t sv = qs_q_sin_tab_[i], cv = qs_q_sin_tab_[128u - i];
-    const int64_t s62 = (int64_t)((uint64_t)sv << 31) + qs_q_asr64_((int64_t)cv * sin_d, 7) -
-                        (int64_t)(((uint64_t)sv * vers_d) >> 15);
-    const int64_t c62 = (int64_t)((uint64_t)cv << 31) - qs_q_asr64_((int64_t)sv * sin_d, 7) -
-                        (int64_t)(((uint64_t)cv * vers_d) >> 15);
+    const int64_t s62 = (int64_t)((uint64_t)sv << 31) +
+                        qs_q_asr64_(mul_us(cv, sin_d), 7) -
+                        (int64_t)(qs_q_umull(sv, vers_d) >> 15);
+    const int64_t c62 = (int64_t)((uint64_t)cv << 31) -
+                        qs_q_asr64_(mul_us(sv, sin_d), 7) -
+                        (int64_t)(qs_q_umull(cv, vers_d) >> 15);
     const int32_t s = (int32_t)qs_q_asr64_(s62 + (INT64_C(1) << 31), 32);
     const int32_t c = (int32_t)qs_q_asr64_(c62 + (INT64_C(1) << 31), 32);
 

@@ -89,6 +89,23 @@ int32_t qs_paper_q_omega(double omega_rad_s, qs_q_status *st)
     return qs_q_from_double(omega_rad_s, QS_PQ_OMEGA_FRAC, st);
 }
 
+/*
+ * The step's constants (h/2, h, h/6 in each group's units) share one shift per group, fixed
+ * here, so that every shift in the step is by a constant (a variable 64-bit shift costs a
+ * Cortex-M3 a dozen instructions): S_g is the largest that keeps h conv_g 2^S_g below 2^31
+ * for h up to QS_PQ_DT_MAX_S, 31 + 6 - ceil(log2 conv_g) with 10 ms < 2^-6 s. At h = 1 ms
+ * the mantissas have 27 (h), 26 (h/2) and 24 (h/6) bits.
+ */
+enum { S_POS = 39, S_VEL = 34, S_ANGLE = 32, S_RATE = 52, S_OMEGA = 29 };
+static const uint8_t step_shift[G_COUNT] = { S_POS, S_VEL, S_ANGLE, S_RATE, S_OMEGA };
+
+static qs_q_k step_k(double c, int g)
+{
+    const qs_q_k k = { (int32_t)fmin(nearbyint(ldexp(c, step_shift[g])), 2147483647.0),
+                       step_shift[g] };
+    return k;
+}
+
 qs_err qs_paper_q_init(qs_paper_q *m, const qs_params *p, const qs_frame *f, double dt_s)
 {
     if (m == NULL || p == NULL || f == NULL || !(dt_s > 0))
@@ -138,9 +155,9 @@ qs_err qs_paper_q_init(qs_paper_q *m, const qs_params *p, const qs_frame *f, dou
         [G_OMEGA] = ldexp(1.0, QS_PQ_OMEGA_FRAC - QS_PQ_DOMEGA_FRAC),
     };
     for (int g = 0; g < G_COUNT; g++) {
-        m->half[g] = konst(conv[g] * dt_s / 2);
-        m->full[g] = konst(conv[g] * dt_s);
-        m->sixth[g] = konst(conv[g] * dt_s / 6);
+        m->half[g] = step_k(conv[g] * dt_s / 2, g);
+        m->full[g] = step_k(conv[g] * dt_s, g);
+        m->sixth[g] = step_k(conv[g] * dt_s / 6, g);
     }
     /* The shifts the step takes must be right shifts of 1 to 62 bits: they are for every
        vehicle with accelerations below 2^20 per unit of (omega/4096)^2 and steps up to
@@ -160,9 +177,8 @@ qs_err qs_paper_q_init(qs_paper_q *m, const qs_params *p, const qs_frame *f, dou
              lag_k[i]->s + QS_PQ_OMEGA_FRAC - QS_PQ_DOMEGA_FRAC > 62))
             return QS_ERR_RANGE;
     for (int g = 0; g < G_COUNT; g++)
-        if (m->half[g].s < 1 || m->full[g].s < 1 || m->sixth[g].s < 1 || m->half[g].s > 62 ||
-            m->full[g].s > 62 || m->sixth[g].s > 62 || (g == G_RATE && m->sixth[g].s <= 32))
-            return QS_ERR_RANGE;
+        if (!(dt_s <= QS_PQ_DT_MAX_S) || m->sixth[g].m < (1 << 20))
+            return QS_ERR_RANGE; /* beyond 10 ms, or so short that h/6 has < 20 bits */
     return QS_OK;
 }
 
@@ -327,63 +343,105 @@ void qs_paper_q_deriv(const qs_paper_q *m, const int32_t x[QS_PAPER_NX],
  * into the next step (m->rem): an increment of a fraction of the last place would
  * otherwise be rounded the same way every step.
  */
+/* x + round(k m 2^-S), saturating (one product, a constant shift). */
+static QS_ALWAYS_INLINE int32_t adv(int32_t x, int32_t k, int32_t m, int S, qs_q_status *st)
+{
+    return qs_q_sat32((int64_t)x + rshr(qs_q_smull(k, m), S), st);
+}
+
+/* An angle's: its bits add modulo 2^32 (|d| < pi). */
+static QS_ALWAYS_INLINE int32_t adv_angle(int32_t x, int32_t k, int32_t m)
+{
+    return (int32_t)((uint32_t)x + (uint32_t)(uint64_t)rshr(qs_q_smull(k, m), S_ANGLE));
+}
+
+/* x + round(kr m 2^-S_RATE) for a rate's 64-bit derivative, saturating. */
+static QS_ALWAYS_INLINE int32_t adv_rate(int32_t x, int64_t kr, int32_t m, qs_q_status *st)
+{
+    return qs_q_sat32((int64_t)x + wshr(wmul(kr, m), S_RATE), st);
+}
+
+/* x + round((acc + rem) 2^-S), the remainder carried: one state's share of the step. */
+static QS_ALWAYS_INLINE int64_t last(int64_t acc, int64_t *rem, int S)
+{
+    const int64_t t = acc + *rem;
+    const int64_t d = rshr(t, S);
+    *rem = t - d * ((int64_t)1 << S);
+    return d;
+}
+
+/* Unrolled where there are registers for it: ARMv6-M's eight low registers spill an
+   unrolled step to 1.9 KiB of stack; rolled, its loops cost it little. */
+#if defined(__ARM_ARCH_6M__)
+#define STEP_UNROLL(n)
+#else
+#define STEP_UNROLL(n) QS_UNROLL(n)
+#endif
+
 void qs_paper_q_step(qs_paper_q *m, const int32_t cmd[QS_ROTOR_COUNT])
 {
     qs_q_status *st = &m->status;
     q_rotors in;
     prepare(m, m->x, cmd, &in);
-    int64_t acc[QS_PAPER_NX], accr[3] = { 0, 0, 0 }, kr[3];
+    int64_t acc[QS_PAPER_NX] = { 0 }, accr[3] = { 0, 0, 0 }, kr[3];
     int32_t k[QS_PAPER_NX], xt[QS_PAPER_NX];
-    for (int i = 0; i < QS_PAPER_NX; i++)
-        acc[i] = m->rem[i];
-    const int32_t *xs = m->x;
+    const int32_t *x = m->x, *xs = m->x;
+    const int32_t m6[G_COUNT] = { m->sixth[G_POS].m, m->sixth[G_VEL].m, m->sixth[G_ANGLE].m,
+                                  m->sixth[G_RATE].m, m->sixth[G_OMEGA].m };
     for (int s = 0; s < 4; s++) {
         deriv(m, xs, &in, s, k, kr);
         const int32_t wt = s == 0 || s == 3 ? 1 : 2; /* k1 + 2 k2 + 2 k3 + k4 */
-        for (int i = 0; i < QS_PAPER_NX; i++)
-            if (group_of[i] != G_RATE)
-                acc[i] += qs_q_smull(k[i], wt * m->sixth[group_of[i]].m);
-        for (int r = 0; r < 3; r++)
-            accr[r] += wt * kr[r]; /* |kr| < 2^54 */
+        STEP_UNROLL(3)
+        for (int a = 0; a < 3; a++) {
+            const int ip = QS_PAPER_X + 2 * a, ia = QS_PAPER_PHI + 2 * a;
+            acc[ip] += qs_q_smull(k[ip], wt * m6[G_POS]);
+            acc[ip + 1] += qs_q_smull(k[ip + 1], wt * m6[G_VEL]);
+            acc[ia] += qs_q_smull(k[ia], wt * m6[G_ANGLE]);
+            accr[a] += wt * kr[a]; /* |kr| < 2^54 */
+        }
+        STEP_UNROLL(4)
+        for (int j = QS_PAPER_OMEGA1; j < QS_PAPER_NX; j++)
+            acc[j] += qs_q_smull(k[j], wt * m6[G_OMEGA]);
         if (s == 3)
             break;
         const qs_q_k *c = s < 2 ? m->half : m->full;
-        for (int i = 0; i < QS_PAPER_NX; i++) {
-            const int g = group_of[i];
-            if (g == G_ANGLE) { /* d < pi: the bits add modulo 2^32 */
-                const int64_t d = mulk32(k[i], c[g], 0);
-                xt[i] = (int32_t)((uint32_t)m->x[i] + (uint32_t)(uint64_t)d);
-            } else {
-                const int64_t d =
-                    g == G_RATE ? mulk(kr[(i - QS_PAPER_DPHI) / 2], c[g], 0) : mulk32(k[i], c[g], 0);
-                xt[i] = qs_q_sat32((int64_t)m->x[i] + d, st);
-            }
+        const int32_t cp = c[G_POS].m, cv = c[G_VEL].m, ca = c[G_ANGLE].m, cr = c[G_RATE].m,
+                      co = c[G_OMEGA].m;
+        STEP_UNROLL(3)
+        for (int a = 0; a < 3; a++) {
+            const int ip = QS_PAPER_X + 2 * a, ia = QS_PAPER_PHI + 2 * a;
+            xt[ip] = adv(x[ip], k[ip], cp, S_POS, st);
+            xt[ip + 1] = adv(x[ip + 1], k[ip + 1], cv, S_VEL, st);
+            xt[ia] = adv_angle(x[ia], k[ia], ca);
+            xt[ia + 1] = adv_rate(x[ia + 1], kr[a], cr, st);
         }
+        STEP_UNROLL(4)
+        for (int j = QS_PAPER_OMEGA1; j < QS_PAPER_NX; j++)
+            xt[j] = adv(x[j], k[j], co, S_OMEGA, st);
         xs = xt;
     }
-    for (int i = 0; i < QS_PAPER_NX; i++) {
-        const int g = group_of[i];
-        const int sh = m->sixth[g].s;
-        int64_t d;
-        if (g == G_RATE) {
-            /* T = accr c + rem; d = round(T / 2^s); rem = T - d 2^s, |rem| <= 2^(s-1)
-               (s > 32: qs_paper_q_init), in 32-bit halves as wmul's. */
-            q_wide t = wmul(accr[(i - QS_PAPER_DPHI) / 2], m->sixth[g].m);
-            const int64_t r = m->rem[i];
-            const uint64_t lo = (uint64_t)t.lo + ((uint64_t)r & 0xffffffffu);
-            t.hi += (r >> 32) + (int64_t)(lo >> 32);
-            t.lo = (uint32_t)(lo & 0xffffffffu);
-            d = wshr(t, sh);
-            m->rem[i] = (t.hi - d * ((int64_t)1 << (sh - 32))) * ((int64_t)1 << 32) + t.lo;
-        } else {
-            d = rshr(acc[i], sh);
-            m->rem[i] = acc[i] - d * ((int64_t)1 << sh);
-        }
-        if (g == G_ANGLE)
-            m->x[i] = (int32_t)((uint32_t)m->x[i] + (uint32_t)(uint64_t)d);
-        else
-            m->x[i] = qs_q_sat32((int64_t)m->x[i] + d, st);
+    STEP_UNROLL(3)
+    for (int a = 0; a < 3; a++) {
+        const int ip = QS_PAPER_X + 2 * a, ia = QS_PAPER_PHI + 2 * a;
+        m->x[ip] = qs_q_sat32((int64_t)x[ip] + last(acc[ip], &m->rem[ip], S_POS), st);
+        m->x[ip + 1] =
+            qs_q_sat32((int64_t)x[ip + 1] + last(acc[ip + 1], &m->rem[ip + 1], S_VEL), st);
+        m->x[ia] = (int32_t)((uint32_t)x[ia] +
+                             (uint32_t)(uint64_t)last(acc[ia], &m->rem[ia], S_ANGLE));
+        /* T = accr m6 + rem; d = round(T / 2^S); rem = T - d 2^S, |rem| <= 2^(S-1), in
+           32-bit halves as wmul's (S = 52 > 32). */
+        q_wide t = wmul(accr[a], m6[G_RATE]);
+        const int64_t r = m->rem[ia + 1];
+        const uint64_t lo = (uint64_t)t.lo + ((uint64_t)r & 0xffffffffu);
+        t.hi += (r >> 32) + (int64_t)(lo >> 32);
+        t.lo = (uint32_t)(lo & 0xffffffffu);
+        const int64_t d = wshr(t, S_RATE);
+        m->rem[ia + 1] = (t.hi - d * ((int64_t)1 << (S_RATE - 32))) * ((int64_t)1 << 32) + t.lo;
+        m->x[ia + 1] = qs_q_sat32((int64_t)x[ia + 1] + d, st);
     }
+    STEP_UNROLL(4)
+    for (int j = QS_PAPER_OMEGA1; j < QS_PAPER_NX; j++)
+        m->x[j] = qs_q_sat32((int64_t)x[j] + last(acc[j], &m->rem[j], S_OMEGA), st);
     m->steps++;
     if (m->status.saturated && m->saturated_step == 0)
         m->saturated_step = m->steps;

@@ -43,9 +43,20 @@ set(QS_CM_PAPER_FLAGS "-O2" CACHE STRING "Extra flags for core/src/model_paper.c
 set(QS_CM_RIGID_FLAGS "-O2" CACHE STRING "Extra flags for core/src/model_rigid.c in cross builds")
 separate_arguments(_paper_flags UNIX_COMMAND "${QS_CM_PAPER_FLAGS}")
 separate_arguments(_rigid_flags UNIX_COMMAND "${QS_CM_RIGID_FLAGS}")
-set_property(SOURCE ${PROJECT_SOURCE_DIR}/core/src/model_paper.c
-  ${PROJECT_SOURCE_DIR}/core/src/model_paper_q.c ${PROJECT_SOURCE_DIR}/core/src/fixed.c
-  DIRECTORY ${PROJECT_SOURCE_DIR}/core APPEND PROPERTY COMPILE_OPTIONS ${_paper_flags})
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/core/src/model_paper.c DIRECTORY ${PROJECT_SOURCE_DIR}/core APPEND PROPERTY
+  COMPILE_OPTIONS ${_paper_flags})
+# The fixed-point step and its primitives: -O2, but -Os on ARMv6-M, where -O2's inlining
+# spills the step to 1.1 KiB of stack and runs slower (measured: 28,849 against 27,379
+# instructions per step).
+if(QS_CM_CPU MATCHES "^cortex-m0")
+  set(_fixed_default "-Os")
+else()
+  set(_fixed_default "-O2")
+endif()
+set(QS_CM_FIXED_FLAGS "${_fixed_default}" CACHE STRING "Extra flags for the fixed-point step (core/src/model_paper_q.c, fixed.c) in cross builds")
+separate_arguments(_fixed_flags UNIX_COMMAND "${QS_CM_FIXED_FLAGS}")
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/core/src/model_paper_q.c ${PROJECT_SOURCE_DIR}/core/src/fixed.c
+  DIRECTORY ${PROJECT_SOURCE_DIR}/core APPEND PROPERTY COMPILE_OPTIONS ${_fixed_flags})
 set_property(SOURCE ${PROJECT_SOURCE_DIR}/core/src/model_rigid.c DIRECTORY ${PROJECT_SOURCE_DIR}/core APPEND PROPERTY
   COMPILE_OPTIONS ${_rigid_flags})
 

@@ -221,6 +221,11 @@ static void test_saturation(void)
     const int32_t idle[QS_ROTOR_COUNT] = { 0 };
     qs_paper_q_step(&q, idle);
     QS_CHECK(q.status.saturated != 0 && q.saturated_step == first);
+    /* The step's envelope: up to QS_PQ_DT_MAX_S (10 ms), down to about 60 us. */
+    QS_CHECK_INT(qs_paper_q_init(&q, &p, &f, 0.01), QS_OK);
+    QS_CHECK_INT(qs_paper_q_init(&q, &p, &f, 0.0101), QS_ERR_RANGE);
+    QS_CHECK_INT(qs_paper_q_init(&q, &p, &f, 1e-4), QS_OK);
+    QS_CHECK_INT(qs_paper_q_init(&q, &p, &f, 2e-5), QS_ERR_RANGE);
     /* A state set beyond its format saturates it at once. */
     QS_CHECK_INT(qs_paper_q_init(&q, &p, &f, 0.001), QS_OK);
     x[QS_PAPER_DTHETA] = 100; /* > 64 rad/s */

@@ -60,6 +60,10 @@
 #define QS_PQ_K_FRAC 40      /* ... and as the step keeps them (int64, Q23.40 rad/s^2) */
 #define QS_PQ_DOMEGA_FRAC 11 /* of the rotor speeds (Q20.11 rad/s^2) */
 
+/* The longest step the fixed-point model takes (its step constants' formats, model_paper_q.c);
+   the shortest is about 60 us (h/6 keeps 20 significant bits). */
+#define QS_PQ_DT_MAX_S 0.01
+
 /* A constant m 2^-s of 28 significant bits (m in [2^28, 2^29) but for 0). */
 typedef struct qs_q_k {
     int32_t m;
@@ -89,7 +93,8 @@ typedef struct qs_paper_q {
 /*
  * From validated parameters p, rotor table f and step dt_s (the floating-point model's
  * own, qs_vehicle_init checks it): QS_OK, or QS_ERR_RANGE when a constant does not fit its
- * format (a rotor table or inertia far outside every preset's), the qs_mixer_init error.
+ * format (a rotor table or inertia far outside every preset's) or dt_s is beyond
+ * QS_PQ_DT_MAX_S or below about 60 us, the qs_mixer_init error.
  * The state starts at zero.
  */
 qs_err qs_paper_q_init(qs_paper_q *m, const qs_params *p, const qs_frame *f, double dt_s);
