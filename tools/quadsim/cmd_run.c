@@ -448,8 +448,9 @@ int cmd_run(int argc, char **argv)
     qs_vehicle_set_ic(&v, ic);
     if (fixed_on) {
         if (qs_paper_q_init(&fixed_q, &p, &frame, dt) != QS_OK)
-            return cli_fail(CMD, "--scalar fixed: a constant of this vehicle does not fit its "
-                                 "fixed-point format (model_paper_q.h)");
+            return cli_fail(CMD, "--scalar fixed: --dt %.17g is beyond the fixed-point step's "
+                                 "10 ms, or a constant of this vehicle does not fit its format "
+                                 "(model_paper_q.h)", (double)dt);
         double x[QS_PAPER_NX];
         for (int i = 0; i < QS_PAPER_NX; i++)
             x[i] = (double)v.x[i];
