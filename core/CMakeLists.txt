@@ -18,6 +18,7 @@ add_library(qs_core STATIC
   src/battery.c
   src/model_paper.c
   src/model_paper_q.c
+  src/model_rigid_q.c
   src/model_rigid.c
   src/quat.c
   src/sensors.c
