@@ -21,6 +21,9 @@ enum { G_POS = 0, G_VEL, G_QUAT, G_RATE, G_OMEGA, G_COUNT };
 #define S_QUAT 32
 #define S_RATE (12 + QS_RQ_DRATE_FRAC) /* conv 2^(25 - QS_RQ_DRATE_FRAC) */
 #define S_OMEGA 29
+/* The rotor momentum rows' fixed shift: s_i J_i / I = m 2^-36, |m| < 2^31 for J_i / I <
+   2^-5 (init's bounds are tighter), so h/I, dh/dt / I and the jump take constant shifts. */
+#define J_S 36
 
 static const int s_of[G_COUNT] = { S_POS, S_VEL, S_QUAT, S_RATE, S_OMEGA };
 /* From each derivative's format to its state's: 2^(state frac - derivative frac). */
@@ -49,16 +52,36 @@ static QS_ALWAYS_INLINE int64_t rsh(int64_t v, int s)
     return (v + ((int64_t)1 << (s - 1))) >> s;
 }
 
+/* rsh for a shift s known only at run time (a model constant's): for s >= 33 (the usual
+   case) from v's high word alone, floor((floor(v / 2^(s-1)) + 1) / 2) with floor(v /
+   2^(s-1)) = floor(hi / 2^(s-33)), a 32-bit shift (|v| < 2^62 at every call: |hi| <
+   2^30, so the + 1 cannot overflow); else the 64-bit shift. The same bits either way. */
+static QS_ALWAYS_INLINE int64_t rshv(int64_t v, int s)
+{
+    if (__builtin_expect(s >= 33, 1))
+        return (((int32_t)(v >> 32) >> (s - 33)) + 1) >> 1;
+    return rsh(v, s);
+}
+
 /* round(a k 2^-d): a model constant k = m 2^-s times a value d fraction bits above the
    result's (k.s + d >= 1: qs_rigid_q_init). */
 static QS_ALWAYS_INLINE int64_t mulk(int32_t a, qs_q_k k, int d)
 {
-    return rsh(P(a, k.m), k.s + d);
+    return rshv(P(a, k.m), k.s + d);
+}
+
+/* v clamped to [-INT32_MAX, INT32_MAX] (QS_Q_ST_ADD): one compare on the common path
+   (v + INT32_MAX in [0, 2^32 - 2] exactly when in range), the clamp out of line. */
+static __attribute__((noinline)) int32_t sat_slow(int64_t v, qs_q_status *st)
+{
+    return qs_q_clamp_(v, QS_Q_ST_ADD, st);
 }
 
 static QS_ALWAYS_INLINE int32_t sat(int64_t v, qs_q_status *st)
 {
-    return qs_q_clamp_(v, QS_Q_ST_ADD, st);
+    if (__builtin_expect((uint64_t)v + INT32_MAX > UINT64_C(0xfffffffe), 0))
+        return sat_slow(v, st);
+    return (int32_t)v;
 }
 
 /* v as m 2^-s with m in [2^28, 2^29) (model_paper_q.c's konst). */
@@ -142,16 +165,14 @@ qs_err qs_rigid_q_init(qs_rigid_q *m, const qs_params *p, const qs_frame *f, boo
        rad/s for every speed below 4096), dh/dt / Iz from Q11 to Q17 and the jump's dr from
        Q19 to Q25 (the same shift). */
     double jsum[3] = { 0, 0, 0 };
-    for (int a = 0; a < 3; a++) {
-        double c[QS_ROTOR_COUNT];
+    for (int a = 0; a < 3; a++)
         for (int j = 0; j < QS_ROTOR_COUNT; j++) {
-            c[j] = (double)fm.jr_spin_kg_m2[j] * inv_i[a];
-            jsum[a] += fabs(c[j]);
+            const double c = (double)fm.jr_spin_kg_m2[j] * inv_i[a];
+            jsum[a] += fabs(c);
+            if (!(fabs(c) < 1.0 / 32))
+                return QS_ERR_RANGE;
+            m->j_m[a][j] = (int32_t)nearbyint(ldexp(c, J_S));
         }
-        row(c, 8, m->j_m[a], &m->j_s[a]);
-        if (m->j_s[a] - 6 < 1)
-            return QS_ERR_RANGE;
-    }
     const double rate_max = fmax((double)lag.inv_tau_up_1_s, (double)lag.inv_tau_down_1_s);
     if (jsum[0] * 4096 >= 128 || jsum[1] * 4096 >= 128 || jsum[2] * 4096 >= 64 ||
         jsum[2] * 4096 * rate_max >= ldexp(1.0, 31 - QS_RQ_DRATE_FRAC))
@@ -165,7 +186,7 @@ qs_err qs_rigid_q_init(qs_rigid_q *m, const qs_params *p, const qs_frame *f, boo
     }
     m->gravity = qs_q_from_double((double)fm.gravity_m_s2, QS_RQ_ACC_FRAC, &m->status);
     /* 1/tau in Q22; (cmd - omega) / tau below 4096 2^8 = 2^20 rad/s^2 (Q20.11) */
-    if (rate_max >= 256)
+    if (rate_max >= 256 || dt_s * rate_max > 1)
         return QS_ERR_RANGE;
     m->rate_up = (int32_t)nearbyint(ldexp((double)lag.inv_tau_up_1_s, QS_RQ_LAG_FRAC));
     m->rate_down = (int32_t)nearbyint(ldexp((double)lag.inv_tau_down_1_s, QS_RQ_LAG_FRAC));
@@ -221,6 +242,12 @@ void qs_rigid_q_set_state(qs_rigid_q *m, const double x[QS_RIGID_NX])
     memset(m->rem, 0, sizeof m->rem);
     for (int i = 0; i < QS_RIGID_NX; i++)
         m->x[i] = qs_q_from_double(x[i], (unsigned)frac_of[group_of(i)], &m->status);
+    /* rotor speeds are >= 0 (the lag's arithmetic relies on it): a negative one is 0 */
+    for (int j = QS_RIGID_OMEGA1; j < QS_RIGID_NX; j++)
+        if (m->x[j] < 0) {
+            m->x[j] = 0;
+            qs_q_flag_(&m->status, QS_Q_ST_RANGE);
+        }
 }
 
 void qs_rigid_q_get_state(const qs_rigid_q *m, double x[QS_RIGID_NX])
@@ -263,18 +290,18 @@ static QS_ALWAYS_INLINE void rotor_terms(const qs_rigid_q *m, const int32_t *om,
     for (int r = 0; r < 4; r++) {
         const int32_t *a = m->a_m[r];
         const int64_t acc = P(a[0], sq[0]) + P(a[1], sq[1]) + P(a[2], sq[2]) + P(a[3], sq[3]);
-        out->u[r] = (int32_t)rsh(acc, m->a_s[r] + 31 - (r == 0 ? QS_RQ_ACC_FRAC
+        out->u[r] = (int32_t)rshv(acc, m->a_s[r] + 31 - (r == 0 ? QS_RQ_ACC_FRAC
                                                                : QS_RQ_DRATE_FRAC));
     }
     const int32_t *jx = m->j_m[0], *jy = m->j_m[1], *jz = m->j_m[2];
     out->hx = (int32_t)rsh(P(jx[0], om[0]) + P(jx[1], om[1]) + P(jx[2], om[2]) + P(jx[3], om[3]),
-                           m->j_s[0] - 5);
+                           J_S + QS_RQ_OMEGA_FRAC - 24);
     out->hy = (int32_t)rsh(P(jy[0], om[0]) + P(jy[1], om[1]) + P(jy[2], om[2]) + P(jy[3], om[3]),
-                           m->j_s[1] - 5);
+                           J_S + QS_RQ_OMEGA_FRAC - 24);
     out->dhz = dom == NULL ? 0
                            : (int32_t)rsh(P(jz[0], dom[0]) + P(jz[1], dom[1]) +
                                               P(jz[2], dom[2]) + P(jz[3], dom[3]),
-                                          m->j_s[2] + QS_RQ_DOMEGA_FRAC - QS_RQ_DRATE_FRAC);
+                                          J_S + QS_RQ_DOMEGA_FRAC - QS_RQ_DRATE_FRAC);
 }
 
 /* R(q) from q in Q30 (entries Q30, from Q60 sums: times 2 is a shift of 29). */
@@ -486,14 +513,13 @@ static QS_ALWAYS_INLINE void body(qs_rigid_q *m, const int32_t *x, const q_rot *
     k[QS_RIGID_QZ] = (int32_t)rsh(P(qw, r) + P(qx, q) - P(qy, p), 31);
 }
 
-/* The lag's derivative (cmd - omega) / tau: Q19 by Q22 to Q11 (< 2^31: init's 1/tau <
-   256). */
-static QS_ALWAYS_INLINE int32_t lag_k(int32_t cmd, int32_t om, int32_t rate, qs_q_status *st)
+/* The lag's derivative (cmd - omega) / tau: Q19 by Q22 to Q11, as cr - omega rate with
+   cr = cmd rate (once per step; the same integer as (cmd - omega) rate). Speeds and
+   commands are in [0, 2^31), and so are the stage values (h / tau <= 1: init), so
+   |cmd - omega| rate < 2^61 and the result < 2^31 (1/tau < 256: init). */
+static QS_ALWAYS_INLINE int32_t lag_k(int64_t cr, int32_t om, int32_t rate)
 {
-    /* |cmd - om| < 2^31 for speeds in [0, 4096); a negative speed set from outside may
-       take it beyond: clamped */
-    return (int32_t)rsh(P(sat((int64_t)cmd - om, st), rate),
-                        QS_RQ_OMEGA_FRAC + QS_RQ_LAG_FRAC - QS_RQ_DOMEGA_FRAC);
+    return (int32_t)rsh(cr - P(om, rate), QS_RQ_OMEGA_FRAC + QS_RQ_LAG_FRAC - QS_RQ_DOMEGA_FRAC);
 }
 
 void qs_rigid_q_deriv(qs_rigid_q *m, const int32_t x[QS_RIGID_NX],
@@ -503,7 +529,7 @@ void qs_rigid_q_deriv(qs_rigid_q *m, const int32_t x[QS_RIGID_NX],
     int32_t dom[QS_ROTOR_COUNT];
     for (int j = 0; j < QS_ROTOR_COUNT; j++) {
         const int32_t rate = cmd[j] > om[j] ? m->rate_up : m->rate_down;
-        dom[j] = lag_k(cmd[j], om[j], rate, &m->status);
+        dom[j] = lag_k(P(cmd[j], rate), om[j], rate);
         dxdt[QS_RIGID_OMEGA1 + j] = dom[j];
     }
     q_rot rot;
@@ -615,7 +641,9 @@ void qs_rigid_q_step(qs_rigid_q *m, const int32_t cmd[QS_ROTOR_COUNT])
         steady = steady && (rate[j] == 0 || om[j] == c[j]);
     }
     if (jump != 0)
-        x[QS_RIGID_R] = sat((int64_t)x[QS_RIGID_R] - rsh(jump, m->j_s[2] - 6), st);
+        x[QS_RIGID_R] = sat((int64_t)x[QS_RIGID_R] - rsh(jump, J_S + QS_RQ_OMEGA_FRAC -
+                                                                   QS_RQ_RATE_FRAC),
+                            st);
 
     q_rot rot[4];
     int32_t ko[4][QS_ROTOR_COUNT];
@@ -628,13 +656,16 @@ void qs_rigid_q_step(qs_rigid_q *m, const int32_t cmd[QS_ROTOR_COUNT])
         int32_t os[4][QS_ROTOR_COUNT];
         for (int j = 0; j < QS_ROTOR_COUNT; j++) {
             const int32_t w1 = om[j];
-            const int32_t k1 = lag_k(c[j], w1, rate[j], st);
-            const int32_t w2 = stage1(w1, k1, m->half[G_OMEGA], S_OMEGA, st);
-            const int32_t k2 = lag_k(c[j], w2, rate[j], st);
-            const int32_t w3 = stage1(w1, k2, m->half[G_OMEGA], S_OMEGA, st);
-            const int32_t k3 = lag_k(c[j], w3, rate[j], st);
-            const int32_t w4 = stage1(w1, k3, m->full[G_OMEGA], S_OMEGA, st);
-            const int32_t k4 = lag_k(c[j], w4, rate[j], st);
+            const int64_t cr = P(c[j], rate[j]);
+            /* The stage values lie between w1 and the command (h / tau <= 1), rounded to
+               nearest: in [0, 2^31) without a clamp. */
+            const int32_t k1 = lag_k(cr, w1, rate[j]);
+            const int32_t w2 = (int32_t)(w1 + rsh(P(k1, m->half[G_OMEGA]), S_OMEGA));
+            const int32_t k2 = lag_k(cr, w2, rate[j]);
+            const int32_t w3 = (int32_t)(w1 + rsh(P(k2, m->half[G_OMEGA]), S_OMEGA));
+            const int32_t k3 = lag_k(cr, w3, rate[j]);
+            const int32_t w4 = (int32_t)(w1 + rsh(P(k3, m->full[G_OMEGA]), S_OMEGA));
+            const int32_t k4 = lag_k(cr, w4, rate[j]);
             os[0][j] = w1;
             os[1][j] = w2;
             os[2][j] = w3;

@@ -150,14 +150,13 @@ static inline int64_t qs_rq_smul64(int32_t a, int32_t b)
 
 /* The rigid model's state in fixed point, and its constants (qs_rigid_q_init). */
 typedef struct qs_rigid_q {
-    /* Mixer rows: U1/M (Q19), U2/Ix, U3/Iy, U4/Iz (Q17) = sum_j a_m[k][j] (Om_j/4096)^2,
-       then one shift a_s[k] - 31 + frac. */
+    /* Mixer rows: U1/M (Q19), U2/Ix, U3/Iy, U4/Iz (Q16) = sum_j a_m[k][j] (Om_j/4096)^2,
+       then one shift a_s[k] + 31 - frac. */
     int32_t a_m[4][QS_ROTOR_COUNT];
     int32_t a_s[4];
-    /* Rotor momentum rows s_i J_i / Ix, / Iy, / Iz as m 2^-s: h/Ix, h/Iy (Q24 from Q19
-       speeds), (dh/dt)/Iz (Q17 from Q11) and the jump's dr (Q25 from Q19). */
+    /* Rotor momentum rows s_i J_i / Ix, / Iy, / Iz as m 2^-36: h/Ix, h/Iy (Q24 from Q19
+       speeds), (dh/dt)/Iz (Q16 from Q11) and the jump's dr (Q25 from Q19). */
     int32_t j_m[3][QS_ROTOR_COUNT];
-    int32_t j_s[3];
     qs_q_k kx, ky, kz;        /* Euler coupling (Iy - Iz)/Ix ... */
     qs_q_k damp[3];           /* damp_rot / I per axis (1/s); m 0: none */
     bool has_damp;
