@@ -173,6 +173,31 @@ qs_err qs_rigid_q_init(qs_rigid_q *m, const qs_params *p, const qs_frame *f, boo
                 return QS_ERR_RANGE;
             m->j_m[a][j] = (int32_t)nearbyint(ldexp(c, J_S));
         }
+    /* The symmetric frame's shortcut (rotor_terms): rows of one magnitude (the mixer's
+       coefficients +-1), equal J, two rotors of each spin. */
+    m->sym = fm.jr_equal;
+    int spins = 0;
+    for (int j = 0; j < QS_ROTOR_COUNT; j++) {
+        m->spin[j] = (int8_t)(f->rotor[j].spin > 0 ? 1 : -1);
+        spins += m->spin[j];
+    }
+    m->sym = m->sym && spins == 0;
+    for (int k = 0; k < 4 && m->sym; k++) {
+        const double a0 = fabs((double)fm.mixer.coef[k][0]);
+        for (int j = 0; j < QS_ROTOR_COUNT; j++) {
+            const double c = (double)fm.mixer.coef[k][j];
+            m->sym = m->sym && fabs(c) == a0;
+            m->sgn[k][j] = (int8_t)(c > 0 ? 1 : c < 0 ? -1 : 0);
+        }
+        /* the magnitude as m 2^-s with m in [2^29, 2^30) */
+        const qs_q_k u = konst(a0 * (double)fm.mixer.scale[k] * 4096.0 * 4096.0 * over[k]);
+        m->u_m[k] = 2 * u.m;
+        m->u_s[k] = u.s + 1;
+        if (u.m == 0 || m->u_s[k] + 29 - (k == 0 ? QS_RQ_ACC_FRAC : QS_RQ_DRATE_FRAC) < 1)
+            m->sym = false;
+    }
+    for (int a = 0; a < 3; a++)
+        m->j_eq[a] = (int32_t)nearbyint(ldexp((double)f->rotor[0].inertia_kg_m2 * inv_i[a], J_S));
     const double rate_max = fmax((double)lag.inv_tau_up_1_s, (double)lag.inv_tau_down_1_s);
     if (jsum[0] * 4096 >= 128 || jsum[1] * 4096 >= 128 || jsum[2] * 4096 >= 64 ||
         jsum[2] * 4096 * rate_max >= ldexp(1.0, 31 - QS_RQ_DRATE_FRAC))
@@ -281,12 +306,53 @@ typedef struct q_rot {
 
 /* U, h and dh/dt at rotor speeds om (Q19) and their derivatives dom (Q11; NULL: steady).
    Every sum fits its format (qs_rigid_q_init), so no clamp. */
+/* sum_j s_j v_j (s_j = +-1) in int64, by adds (a 64-bit multiply is a call on the M0). */
+static QS_ALWAYS_INLINE int64_t spin_sum(const int8_t *sp, const int32_t *v)
+{
+    int64_t w = 0;
+    QS_UNROLL(4)
+    for (int j = 0; j < QS_ROTOR_COUNT; j++)
+        w += sp[j] > 0 ? (int64_t)v[j] : -(int64_t)v[j];
+    return w;
+}
+
 static QS_ALWAYS_INLINE void rotor_terms(const qs_rigid_q *m, const int32_t *om,
                                          const int32_t *dom, q_rot *out)
 {
+    if (m->sym) {
+        /* A symmetric frame (every preset): each row is one magnitude with signs, and the
+           rotors' J equal, so U_k = u_m_k sum_j sgn_kj (om_j/4096)^2 (the squares in Q29:
+           their sum of four fits int32), h/I = (J/I) w with w = sum s_j om_j (Q18: the sum
+           of two minus two fits) and dh/dt / Iz = (J/Iz) sum s_j dom_j (Q10): 7 products
+           in place of 28. */
+        int32_t sq[QS_ROTOR_COUNT];
+        QS_UNROLL(4)
+        for (int j = 0; j < QS_ROTOR_COUNT; j++)
+            sq[j] = (int32_t)rsh(P(om[j], om[j]), 33);
+        QS_UNROLL(4)
+        for (int r = 0; r < 4; r++) {
+            const int8_t *g = m->sgn[r];
+            const int32_t sum = g[0] * sq[0] + g[1] * sq[1] + g[2] * sq[2] + g[3] * sq[3];
+            out->u[r] = (int32_t)rshv(P(m->u_m[r], sum), m->u_s[r] + 29 -
+                                          (r == 0 ? QS_RQ_ACC_FRAC : QS_RQ_DRATE_FRAC));
+        }
+        const int32_t w = (int32_t)rsh(spin_sum(m->spin, om), 1);
+        out->hx = (int32_t)rsh(P(m->j_eq[0], w), J_S + QS_RQ_OMEGA_FRAC - 1 - 24);
+        out->hy = (int32_t)rsh(P(m->j_eq[1], w), J_S + QS_RQ_OMEGA_FRAC - 1 - 24);
+        if (dom == NULL) {
+            out->dhz = 0;
+        } else {
+            const int32_t dw = (int32_t)rsh(spin_sum(m->spin, dom), 1);
+            out->dhz = (int32_t)rsh(P(m->j_eq[2], dw),
+                                    J_S + QS_RQ_DOMEGA_FRAC - 1 - QS_RQ_DRATE_FRAC);
+        }
+        return;
+    }
     int32_t sq[QS_ROTOR_COUNT];
+    QS_UNROLL(4)
     for (int j = 0; j < QS_ROTOR_COUNT; j++)
         sq[j] = (int32_t)rsh(P(om[j], om[j]), 31); /* (om/4096)^2 in Q31, < 2^31 */
+    QS_UNROLL(4)
     for (int r = 0; r < 4; r++) {
         const int32_t *a = m->a_m[r];
         const int64_t acc = P(a[0], sq[0]) + P(a[1], sq[1]) + P(a[2], sq[2]) + P(a[3], sq[3]);
@@ -549,12 +615,16 @@ static QS_ALWAYS_INLINE void body_stage(qs_rigid_q *m, const int32_t *k, const i
 {
     qs_q_status *st = &m->status;
     const int32_t *x = m->x;
+    QS_UNROLL(13)
     for (int i = QS_RIGID_X; i < QS_RIGID_VX; i++)
         xt[i] = stage1(x[i], k[i], c[G_POS], S_POS, st);
+    QS_UNROLL(13)
     for (int i = QS_RIGID_VX; i < QS_RIGID_QW; i++)
         xt[i] = stage1(x[i], k[i], c[G_VEL], S_VEL, st);
+    QS_UNROLL(13)
     for (int i = QS_RIGID_QW; i < QS_RIGID_P; i++)
         xt[i] = stage1(x[i], k[i], c[G_QUAT], S_QUAT, st);
+    QS_UNROLL(13)
     for (int i = QS_RIGID_P; i < QS_RIGID_OMEGA1; i++)
         xt[i] = stage1(x[i], k[i], c[G_RATE], S_RATE, st);
 }
@@ -586,6 +656,7 @@ static __attribute__((noinline)) void contact_after_step(qs_rigid_q *m)
     int32_t r[3][3];
     rot_matrix(&x[QS_RIGID_QW], r);
     uint8_t held = 0;
+    QS_UNROLL(13)
     for (int i = 0; i < QS_GEAR_COUNT; i++) {
         const int32_t *g = m->gear[i];
         q_point pt;
@@ -631,6 +702,7 @@ void qs_rigid_q_step(qs_rigid_q *m, const int32_t cmd[QS_ROTOR_COUNT])
     int32_t rate[QS_ROTOR_COUNT], c[QS_ROTOR_COUNT];
     int64_t jump = 0;
     bool steady = true;
+    QS_UNROLL(13)
     for (int j = 0; j < QS_ROTOR_COUNT; j++) {
         c[j] = cmd[j];
         rate[j] = c[j] > om[j] ? m->rate_up : m->rate_down;
@@ -646,14 +718,14 @@ void qs_rigid_q_step(qs_rigid_q *m, const int32_t cmd[QS_ROTOR_COUNT])
                             st);
 
     q_rot rot[4];
-    int32_t ko[4][QS_ROTOR_COUNT];
     if (steady) {
         rotor_terms(m, om, NULL, &rot[0]);
         rot[1] = rot[2] = rot[3] = rot[0];
     } else {
         /* The lag first (it does not depend on the body): each rotor's four stages, then
            each stage's U, h, dh/dt (qs_rotor_lag_rk4). */
-        int32_t os[4][QS_ROTOR_COUNT];
+        int32_t os[4][QS_ROTOR_COUNT], ko[4][QS_ROTOR_COUNT];
+        QS_UNROLL(13)
         for (int j = 0; j < QS_ROTOR_COUNT; j++) {
             const int32_t w1 = om[j];
             const int64_t cr = P(c[j], rate[j]);
@@ -675,36 +747,11 @@ void qs_rigid_q_step(qs_rigid_q *m, const int32_t cmd[QS_ROTOR_COUNT])
             ko[2][j] = k3;
             ko[3][j] = k4;
         }
+        QS_UNROLL(13)
         for (int s = 0; s < 4; s++)
             rotor_terms(m, os[s], ko[s], &rot[s]);
-    }
-
-    int32_t k[QS_RIGID_OMEGA1], xt[QS_RIGID_OMEGA1];
-    int64_t acc[QS_RIGID_OMEGA1];
-    body(m, x, &rot[0], k);
-    for (int i = 0; i < QS_RIGID_OMEGA1; i++)
-        acc[i] = k[i];
-    body_stage(m, k, m->half, xt);
-    body(m, xt, &rot[1], k);
-    for (int i = 0; i < QS_RIGID_OMEGA1; i++)
-        acc[i] += 2 * (int64_t)k[i];
-    body_stage(m, k, m->half, xt);
-    body(m, xt, &rot[2], k);
-    for (int i = 0; i < QS_RIGID_OMEGA1; i++)
-        acc[i] += 2 * (int64_t)k[i];
-    body_stage(m, k, m->full, xt);
-    body(m, xt, &rot[3], k);
-    for (int i = 0; i < QS_RIGID_OMEGA1; i++)
-        acc[i] += k[i];
-    for (int i = QS_RIGID_X; i < QS_RIGID_VX; i++)
-        x[i] = final1(x[i], acc[i], m->sixth[G_POS], S_POS, &m->rem[i], st);
-    for (int i = QS_RIGID_VX; i < QS_RIGID_QW; i++)
-        x[i] = final1(x[i], acc[i], m->sixth[G_VEL], S_VEL, &m->rem[i], st);
-    for (int i = QS_RIGID_QW; i < QS_RIGID_P; i++)
-        x[i] = final1(x[i], acc[i], m->sixth[G_QUAT], S_QUAT, &m->rem[i], st);
-    for (int i = QS_RIGID_P; i < QS_RIGID_OMEGA1; i++)
-        x[i] = final1(x[i], acc[i], m->sixth[G_RATE], S_RATE, &m->rem[i], st);
-    if (!steady) {
+        /* the rotors' own RK4 sum (nothing of the body in it) */
+        QS_UNROLL(13)
         for (int j = 0; j < QS_ROTOR_COUNT; j++) {
             const int64_t a = (int64_t)ko[0][j] + 2 * (int64_t)ko[1][j] +
                               2 * (int64_t)ko[2][j] + ko[3][j];
@@ -712,6 +759,39 @@ void qs_rigid_q_step(qs_rigid_q *m, const int32_t cmd[QS_ROTOR_COUNT])
                            st);
         }
     }
+    int32_t k[QS_RIGID_OMEGA1], xt[QS_RIGID_OMEGA1];
+    int64_t acc[QS_RIGID_OMEGA1];
+    body(m, x, &rot[0], k);
+    QS_UNROLL(13)
+    for (int i = 0; i < QS_RIGID_OMEGA1; i++)
+        acc[i] = k[i];
+    body_stage(m, k, m->half, xt);
+    body(m, xt, &rot[1], k);
+    QS_UNROLL(13)
+    for (int i = 0; i < QS_RIGID_OMEGA1; i++)
+        acc[i] += 2 * (int64_t)k[i];
+    body_stage(m, k, m->half, xt);
+    body(m, xt, &rot[2], k);
+    QS_UNROLL(13)
+    for (int i = 0; i < QS_RIGID_OMEGA1; i++)
+        acc[i] += 2 * (int64_t)k[i];
+    body_stage(m, k, m->full, xt);
+    body(m, xt, &rot[3], k);
+    QS_UNROLL(13)
+    for (int i = 0; i < QS_RIGID_OMEGA1; i++)
+        acc[i] += k[i];
+    QS_UNROLL(13)
+    for (int i = QS_RIGID_X; i < QS_RIGID_VX; i++)
+        x[i] = final1(x[i], acc[i], m->sixth[G_POS], S_POS, &m->rem[i], st);
+    QS_UNROLL(13)
+    for (int i = QS_RIGID_VX; i < QS_RIGID_QW; i++)
+        x[i] = final1(x[i], acc[i], m->sixth[G_VEL], S_VEL, &m->rem[i], st);
+    QS_UNROLL(13)
+    for (int i = QS_RIGID_QW; i < QS_RIGID_P; i++)
+        x[i] = final1(x[i], acc[i], m->sixth[G_QUAT], S_QUAT, &m->rem[i], st);
+    QS_UNROLL(13)
+    for (int i = QS_RIGID_P; i < QS_RIGID_OMEGA1; i++)
+        x[i] = final1(x[i], acc[i], m->sixth[G_RATE], S_RATE, &m->rem[i], st);
 
     /* |q| back to 1: q (3 - |q|^2) / 2 (one Newton step of 1/sqrt), in Q30. The squares
        are summed unsigned (4 (2^31)^2 < 2^64). */
@@ -719,6 +799,7 @@ void qs_rigid_q_step(qs_rigid_q *m, const int32_t cmd[QS_ROTOR_COUNT])
     const uint64_t n2 = (uint64_t)P(qv[0], qv[0]) + (uint64_t)P(qv[1], qv[1]) +
                         (uint64_t)P(qv[2], qv[2]) + (uint64_t)P(qv[3], qv[3]); /* Q60 */
     const int32_t s = sat(((int64_t)3 << 29) - (int64_t)((n2 + (UINT64_C(1) << 30)) >> 31), st);
+    QS_UNROLL(13)
     for (int i = 0; i < 4; i++)
         qv[i] = sat(rsh(P(qv[i], s), 30), st);
     if (m->ground && (m->held != 0 || x[QS_RIGID_Z] < m->gear_reach))

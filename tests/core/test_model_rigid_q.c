@@ -122,11 +122,16 @@ static double lowest(const qs_rigid_model *fm, const double *x)
     return z;
 }
 
-static void test_terms(const char *name, bool ground)
+/* asym: one rotor's J and b changed, the general (unsymmetric) mixer and momentum rows */
+static void test_terms(const char *name, bool ground, bool asym)
 {
     qs_params p;
     qs_frame f;
     preset(name, &p, &f);
+    if (asym) {
+        f.rotor[2].inertia_kg_m2 *= QS_K(1.5);
+        f.rotor[1].thrust_coeff_n_s2 *= QS_K(0.9);
+    }
     p.motor_tau_up_s = QS_K(0.03);
     p.motor_tau_down_s = QS_K(0.05);
     static qs_rigid_model fm;
@@ -135,6 +140,7 @@ static void test_terms(const char *name, bool ground)
     QS_CHECK_INT(qs_rotor_lag_init(&lag, &p), QS_OK);
     static qs_rigid_q q;
     QS_CHECK_INT(qs_rigid_q_init(&q, &p, &f, ground, 0.001), QS_OK);
+    QS_CHECK(q.sym == !asym);
     const double wmax = (double)p.omega_max_rad_s;
     /* 2000 deg/s; paper-table1's Euler coupling (kx = -90) takes two such rates past the
        angular acceleration's 32768 rad/s^2: its own 12 rad/s (qs/model_rigid_q.h) */
@@ -204,9 +210,9 @@ static void test_terms(const char *name, bool ground)
         touching += ground && (double)kd[QS_RIGID_VZ] > -(double)p.gravity_m_s2 + 0.5 ? 1 : 0;
     }
     QS_CHECK(q.status.saturated == 0);
-    printf("%-12s %-6s worst |f_q - f|: dpos %.2g m/s, dvel %.2g m/s^2, dq %.2g /s, drate %.2g "
+    printf("%-12s %-6s%s worst |f_q - f|: dpos %.2g m/s, dvel %.2g m/s^2, dq %.2g /s, drate %.2g "
            "rad/s^2, domega %.2g rad/s^2 (%d of 20000 pushed by the ground)\n",
-           name, ground ? "ground" : "free", worst[0], worst[1], worst[2], worst[3], worst[4],
+           name, ground ? "ground" : "free", asym ? " asym" : "", worst[0], worst[1], worst[2], worst[3], worst[4],
            touching);
     if (ground)
         QS_CHECK(touching > 2000);
@@ -261,12 +267,17 @@ static double quat_angle(const double *a, const double *b)
 
 typedef enum { RUN_LANDING, RUN_SLIDE, RUN_TUMBLE } run_kind;
 
-/* One 10 s run at 1 kHz of both models; the worst errors printed and checked. */
-static void run(const char *name, run_kind kind, bool ideal)
+/* One 10 s run at 1 kHz of both models; the worst errors printed and checked. asym: as
+   test_terms' (the general mixer and momentum rows, the per-rotor jump). */
+static void run_as(const char *name, run_kind kind, bool ideal, bool asym)
 {
     qs_params p;
     qs_frame f;
     preset(name, &p, &f);
+    if (asym) {
+        f.rotor[2].inertia_kg_m2 *= QS_K(1.5);
+        f.rotor[1].thrust_coeff_n_s2 *= QS_K(0.9);
+    }
     if (ideal)
         p.motor_tau_up_s = p.motor_tau_down_s = 0;
     const bool ground = kind != RUN_TUMBLE;
@@ -372,10 +383,11 @@ static void run(const char *name, run_kind kind, bool ideal)
         qs_rigid_q_get_contact(&q, &cq_c);
         slid += cq_c.held != c.held;
     }
-    printf("%-12s %-8s %-6s 10 s: worst attitude %.3g rad, position %.3g m, rotor speed %.3g "
+    printf("%-12s %-8s %-6s%s 10 s: worst attitude %.3g rad, position %.3g m, rotor speed %.3g "
            "(relative); z max %.2f m, %d steps on the ground, %d steps held differently; "
            "saturated %s\n",
-           name, kind == RUN_LANDING ? "landing" : kind == RUN_SLIDE ? "slide" : "tumble", ideal ? "ideal" : "lag", e_att,
+           name, kind == RUN_LANDING ? "landing" : kind == RUN_SLIDE ? "slide" : "tumble",
+           ideal ? "ideal" : "lag", asym ? " asym" : "", e_att,
            e_pos, e_rot, z_max, touch_steps, slid, q.status.saturated ? "yes" : "no");
     /* A float build compares with the float model, whose own rounding (6e-8 relative per
        operation) a tumble grows to several mrad (the x500's with ideal motors: 7 mrad):
@@ -391,6 +403,11 @@ static void run(const char *name, run_kind kind, bool ideal)
         QS_CHECK((double)xd[QS_RIGID_Z] < (double)p.gear_z_m); /* and is down at the end */
         QS_CHECK(slid <= 20);          /* the same points held, but around a touch */
     }
+}
+
+static void run(const char *name, run_kind kind, bool ideal)
+{
+    run_as(name, kind, ideal, false);
 }
 
 static void test_saturation(void)
@@ -555,12 +572,14 @@ static void test_damping(void)
 int main(void)
 {
     test_mul16();
-    test_terms("paper-table1", false);
-    test_terms("x500", false);
-    test_terms("crazyflie", false);
-    test_terms("paper-table1", true);
-    test_terms("x500", true);
-    test_terms("crazyflie", true);
+    test_terms("paper-table1", false, false);
+    test_terms("x500", false, false);
+    test_terms("crazyflie", false, false);
+    test_terms("paper-table1", true, false);
+    test_terms("x500", true, false);
+    test_terms("crazyflie", true, false);
+    test_terms("x500", false, true);
+    test_terms("crazyflie", true, true);
     test_damping();
     run("x500", RUN_LANDING, false);
     run("x500", RUN_LANDING, true);
@@ -573,6 +592,8 @@ int main(void)
     run("x500", RUN_TUMBLE, false);
     run("x500", RUN_TUMBLE, true);
     run("crazyflie", RUN_TUMBLE, true);
+    run_as("x500", RUN_TUMBLE, true, true);
+    run_as("x500", RUN_TUMBLE, false, true);
     test_saturation();
     test_refusals();
     return qs_test_finish("test_model_rigid_q");

@@ -107,6 +107,7 @@
 #include <stdint.h>
 
 #include "qs/error.h"
+#include "qs/scalar.h"
 #include "qs/fixed.h"
 #include "qs/mixer.h"
 #include "qs/model_paper_q.h"
@@ -125,21 +126,35 @@
 #define QS_RQ_DOMEGA_FRAC 11 /* dOmega */
 #define QS_RQ_LAG_FRAC 22    /* 1/tau */
 
-/* a b exactly: four 16 x 16 -> 32 products (no long multiply needed). a = ah 2^16 + al
-   with ah signed, al in [0, 2^16): ah bl and al bh fit int32, al bl uint32. */
-static inline int64_t qs_rq_smul64_16(int32_t a, int32_t b)
+/* The product is inlined into the step (-Os would call it: a call per product; the
+   measured costs are in the header's comment above); QS_RQ_MUL16_CALL to compare. */
+#if defined(QS_RQ_MUL16_CALL)
+#define QS_RQ_MUL16_INLINE inline
+#else
+#define QS_RQ_MUL16_INLINE QS_ALWAYS_INLINE
+#endif
+
+/*
+ * a b exactly from four 16 x 16 -> 32 products (no long multiply needed): the unsigned
+ * product of the two's-complement words ua ub = hh 2^32 + (lh + hl) 2^16 + ll, its carries
+ * taken by hand in 32-bit words, then the signed high word ua ub / 2^32 - [a < 0] ub -
+ * [b < 0] ua (mod 2^32), since a = ua - 2^32 [a < 0].
+ */
+static QS_RQ_MUL16_INLINE int64_t qs_rq_smul64_16(int32_t a, int32_t b)
 {
-    const int32_t ah = a >> 16, bh = b >> 16;
-    const uint32_t al = (uint32_t)a & 0xffffu, bl = (uint32_t)b & 0xffffu;
-    const uint32_t ll = al * bl;
-    const int32_t m1 = ah * (int32_t)bl, m2 = (int32_t)al * bh, hh = ah * bh;
-    /* ab = hh 2^32 + (m1 + m2) 2^16 + ll, in wrapping uint64 (exact: |ab| <= 2^62) */
-    const uint64_t mid = (uint64_t)(int64_t)m1 + (uint64_t)(int64_t)m2;
-    return (int64_t)(((uint64_t)(int64_t)hh << 32) + (mid << 16) + ll);
+    const uint32_t ua = (uint32_t)a, ub = (uint32_t)b;
+    const uint32_t al = ua & 0xffffu, ah = ua >> 16, bl = ub & 0xffffu, bh = ub >> 16;
+    const uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
+    const uint32_t mid = lh + hl;                    /* its carry weighs 2^48 */
+    const uint32_t lo = ll + (mid << 16);
+    uint32_t hi = hh + (mid >> 16) + (mid < lh ? 0x10000u : 0u) + (lo < ll ? 1u : 0u);
+    hi -= a < 0 ? ub : 0u;
+    hi -= b < 0 ? ua : 0u;
+    return (int64_t)(((uint64_t)hi << 32) | lo);
 }
 
 /* The exact product a b: one instruction where there is a long multiply. */
-static inline int64_t qs_rq_smul64(int32_t a, int32_t b)
+static QS_RQ_MUL16_INLINE int64_t qs_rq_smul64(int32_t a, int32_t b)
 {
 #if defined(__ARM_ARCH_6M__) || defined(QS_RQ_FORCE_MUL16)
     return qs_rq_smul64_16(a, b);
@@ -157,6 +172,12 @@ typedef struct qs_rigid_q {
     /* Rotor momentum rows s_i J_i / Ix, / Iy, / Iz as m 2^-36: h/Ix, h/Iy (Q24 from Q19
        speeds), (dh/dt)/Iz (Q16 from Q11) and the jump's dr (Q25 from Q19). */
     int32_t j_m[3][QS_ROTOR_COUNT];
+    /* A symmetric frame (rows of one magnitude, equal J, two rotors of each spin; every
+       preset): U_k = u_m_k 2^-u_s_k sum_j sgn_kj (Om_j/4096)^2, h = J sum s_j Om_j. */
+    bool sym;
+    int8_t sgn[4][QS_ROTOR_COUNT], spin[QS_ROTOR_COUNT];
+    int32_t u_m[4], u_s[4];
+    int32_t j_eq[3]; /* J / I_axis 2^36 */
     qs_q_k kx, ky, kz;        /* Euler coupling (Iy - Iz)/Ix ... */
     qs_q_k damp[3];           /* damp_rot / I per axis (1/s); m 0: none */
     bool has_damp;
