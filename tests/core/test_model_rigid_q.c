@@ -44,6 +44,25 @@ static double uniform(double lo, double hi)
     return lo + (hi - lo) * (double)(next64() >> 11) * 0x1p-53;
 }
 
+/* The ARMv6-M assembly's algorithm (qs_rq_smul64_m0), step for step in C: signed halves,
+   the middle products added as (m >> 16, m << 16) with the carry. */
+static int64_t mul_halves(int32_t a, int32_t b)
+{
+    const uint32_t al = (uint32_t)a & 0xffffu, bl = (uint32_t)b & 0xffffu;
+    const int32_t ah = a >> 16, bh = b >> 16;
+    const int32_t m2 = (int32_t)(al * (uint32_t)bh); /* muls: the low 32 bits */
+    uint32_t hi = (uint32_t)(ah * bh);
+    const int32_t m1 = (int32_t)((uint32_t)ah * bl);
+    uint32_t lo = al * bl;
+    uint32_t t = (uint32_t)m1 << 16;
+    lo += t;
+    hi += (uint32_t)(m1 >> 16) + (lo < t ? 1u : 0u);
+    t = (uint32_t)m2 << 16;
+    lo += t;
+    hi += (uint32_t)(m2 >> 16) + (lo < t ? 1u : 0u);
+    return (int64_t)(((uint64_t)hi << 32) | lo);
+}
+
 static void test_mul16(void)
 {
     static const int32_t edge[] = { 0, 1, -1, 2, -2, 0x7fff, -0x7fff, 0x8000, -0x8000, 0xffff,
@@ -55,15 +74,16 @@ static void test_mul16(void)
     long bad = 0;
     for (size_t i = 0; i < n; i++)
         for (size_t j = 0; j < n; j++)
-            bad += qs_rq_smul64_16(edge[i], edge[j]) != (int64_t)edge[i] * edge[j];
+            bad += (qs_rq_smul64_16(edge[i], edge[j]) != (int64_t)edge[i] * edge[j]) +
+                   (mul_halves(edge[i], edge[j]) != (int64_t)edge[i] * edge[j]);
     for (int k = 0; k < 2000000; k++) {
         const uint64_t r = next64();
         /* every other pair of small magnitude: the carries between halves */
         const int32_t a = (int32_t)(uint32_t)(r >> 32) >> (k & 1 ? (int)(r & 15u) : 0);
         const int32_t b = (int32_t)(uint32_t)r >> (k & 1 ? (int)((r >> 4) & 15u) : 0);
-        bad += qs_rq_smul64_16(a, b) != (int64_t)a * b;
+        bad += (qs_rq_smul64_16(a, b) != (int64_t)a * b) + (mul_halves(a, b) != (int64_t)a * b);
     }
-    printf("mul16: %ld mismatches against the 64-bit product\n", bad);
+    printf("mul16: %ld mismatches against the 64-bit product (both 16-bit forms)\n", bad);
     QS_CHECK(bad == 0);
 }
 

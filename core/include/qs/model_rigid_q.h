@@ -153,10 +153,49 @@ static QS_RQ_MUL16_INLINE int64_t qs_rq_smul64_16(int32_t a, int32_t b)
     return (int64_t)(((uint64_t)hi << 32) | lo);
 }
 
+/*
+ * The same product on ARMv6-M in 17 instructions (GCC's code for the C above takes 35 and
+ * a call): the signed halves a = ah 2^16 + al (ah = a >> 16 arithmetic, al = a & 0xffff),
+ * ab = ah bh 2^32 + ah bl 2^16 + al bh 2^16 + al bl, where ah bl and al bh fit int32 and
+ * al bl uint32, each middle product m added to (hi, lo) as (m >> 16, m << 16) with the
+ * carry. The same bits as the C (qemu: the bench's state after 2000 steps with this code
+ * equals the Cortex-M3's and the host's).
+ */
+#if defined(__ARM_ARCH_6M__) && !defined(QS_RQ_MUL16_C)
+static QS_ALWAYS_INLINE int64_t qs_rq_smul64_m0(int32_t a, int32_t b)
+{
+    uint32_t lo, t0, t2;
+    __asm__(".syntax unified\n\t"
+            "uxth %[lo], %[a]\n\t"
+            "uxth %[t0], %[b]\n\t"
+            "asrs %[a], %[a], #16\n\t"
+            "asrs %[b], %[b], #16\n\t"
+            "movs %[t2], %[lo]\n\t"
+            "muls %[t2], %[b]\n\t"  /* al bh */
+            "muls %[b], %[a]\n\t"   /* ah bh: the high word */
+            "muls %[a], %[t0]\n\t"  /* ah bl */
+            "muls %[lo], %[t0]\n\t" /* al bl: the low word */
+            "lsls %[t0], %[a], #16\n\t"
+            "asrs %[a], %[a], #16\n\t"
+            "adds %[lo], %[lo], %[t0]\n\t"
+            "adcs %[b], %[a]\n\t"
+            "lsls %[t0], %[t2], #16\n\t"
+            "asrs %[t2], %[t2], #16\n\t"
+            "adds %[lo], %[lo], %[t0]\n\t"
+            "adcs %[b], %[t2]"
+            : [lo] "=&l"(lo), [t0] "=&l"(t0), [t2] "=&l"(t2), [a] "+l"(a), [b] "+l"(b)
+            :
+            : "cc");
+    return (int64_t)(((uint64_t)(uint32_t)b << 32) | lo);
+}
+#endif
+
 /* The exact product a b: one instruction where there is a long multiply. */
 static QS_RQ_MUL16_INLINE int64_t qs_rq_smul64(int32_t a, int32_t b)
 {
-#if defined(__ARM_ARCH_6M__) || defined(QS_RQ_FORCE_MUL16)
+#if defined(__ARM_ARCH_6M__) && !defined(QS_RQ_MUL16_C)
+    return qs_rq_smul64_m0(a, b);
+#elif defined(__ARM_ARCH_6M__) || defined(QS_RQ_FORCE_MUL16)
     return qs_rq_smul64_16(a, b);
 #else
     return (int64_t)a * b;
