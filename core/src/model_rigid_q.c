@@ -533,9 +533,12 @@ static __attribute__((noinline)) void ground(qs_rigid_q *m, const int32_t *x, in
  *   dq = q (x) (0, w) / 2
  *   dp = U2/Ix - (h/Ix) q + kx q r - damp_x/Ix p + ground,  dq = U3/Iy + (h/Iy) p + ky r p
  *   dr = U4/Iz - (dh/dt)/Iz + kz p q
- * Each derivative summed in int64, rounded and clamped once.
+ * Each derivative summed in int64, rounded and clamped once. Out of line: one copy for the
+ * four stages (inlined four times it cost 10 KB of Cortex-M0 code for 1.5 % fewer
+ * instructions).
  */
-static QS_ALWAYS_INLINE void body(qs_rigid_q *m, const int32_t *x, const q_rot *rot, int32_t *k)
+static __attribute__((noinline)) void body(qs_rigid_q *m, const int32_t *x, const q_rot *rot,
+                                           int32_t *k)
 {
     qs_q_status *st = &m->status;
     const int32_t qw = x[QS_RIGID_QW], qx = x[QS_RIGID_QX], qy = x[QS_RIGID_QY],

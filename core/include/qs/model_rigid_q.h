@@ -93,6 +93,18 @@
  * contact's torques, which saturated the crazyflie's landing), while the state increments, which are fractions of a state's LSB,
  * carry their rounding remainder from step to step (qs_rigid_q_step) and are unbiased.
  *
+ * Cost (instructions per RK4 step, qemu -icount of platform/cortex-m's bench loop on
+ * paper-table1 tilted and rotating 10 m up, commands swapping every 50 ms; GCC 12 -Os):
+ *                          Cortex-M3             Cortex-M0 (ARMv6-M code)
+ *   steady rotors          3,044                 8,659
+ *   with the lag           4,296                 11,527
+ *   ideal motors, jumps    3,046                 8,656
+ *   on the ground, held    16,610 (lag 17,857)   49,588 (lag 52,452)
+ * (the M0 figures: this file compiled for cortex-m0 linked into the M3 bench, which runs
+ * ARMv6-M code instruction for instruction; no __aeabi_lmul in it. Code: 28.7 KiB on the
+ * M3, 45.6 KiB on the M0, most of it the step's unrolled stages.) The contact is
+ * the expensive part: four points, each ~50 products per stage.
+ *
  * Portability: integer only in the step (no float, no division, no libm), right shifts of
  * negative values taken as arithmetic (GCC and Clang define them so on every target here),
  * so x86-64, Cortex-M3 and Cortex-M0 give the same bits. The one 32 x 32 -> 64 product is
