@@ -15,13 +15,15 @@
  * quadratic drag on a mean wind, ground effect), motor lag busy; rigid-effects: and the
  * Dryden turbulence and a real battery; rigid-effects-imu: and the sensors' IMU realism,
  * magnetometer and GPS updated every step (qs_sensors_update, double precision: soft-float
- * on this FPU); and paper / paper-lag again in fixed point (qs/model_paper_q.h, scalar
- * "fixed": integers only, the same on every core).
+ * on this FPU). A fixed-point build (-DQS_SCALAR=fixed) measures paper, paper-lag, rigid
+ * and rigid-lag in fixed point instead (qs/model_paper_q.h, qs/model_rigid_q.h, scalar
+ * "fixed": integers only, the same on every core; rigid as above on paper-table1).
  */
 #include <stdint.h>
 
 #include "cm_systick.h"
 #include "qs/model_paper_q.h"
+#include "qs/model_rigid_q.h"
 #include "qs/params.h"
 #include "qs/vehicle.h"
 #include "cm_startup.h"
@@ -198,6 +200,36 @@ static uint32_t measure_q(bool busy)
     return (uint32_t)(cm_systick_cycles() - t0);
 }
 
+#if QS_FIXED
+/* The fixed-point rigid model from the same start as start(QS_MODEL_RIGID): paper-table1,
+   ground on, airborne 10 m up, tilted and rotating. */
+static qs_rigid_q rq;
+
+static void start_rq(void)
+{
+    qs_params p;
+    qs_frame frame;
+    (void)qs_params_preset("paper-table1", &p);
+    (void)qs_frame_preset(QS_FRAME_PAPER, &p, &frame);
+    (void)qs_rigid_q_init(&rq, &p, &frame, true, 0.001);
+    qs_scalar pos[3] = { 0, 0, 10 }, vel[3] = { 0, 0, 0 }, eul[3] = { QS_K(0.2), QS_K(0.1), 0 };
+    qs_scalar rate[3] = { QS_K(0.3), 0, QS_K(0.5) }, xs[QS_RIGID_NX];
+    qs_rigid_state_from_euler(pos, vel, eul, rate, omega_a, xs);
+    double x[QS_RIGID_NX];
+    for (int i = 0; i < QS_RIGID_NX; i++)
+        x[i] = (double)xs[i];
+    qs_rigid_q_set_state(&rq, x);
+}
+
+static uint32_t measure_rq(bool busy)
+{
+    const uint64_t t0 = cm_systick_cycles();
+    for (uint32_t k = 0; k < STEPS; k++)
+        qs_rigid_q_step(&rq, busy && (k / 50u) % 2u ? cmd_qb : cmd_qa);
+    return (uint32_t)(cm_systick_cycles() - t0);
+}
+#endif
+
 static void report_as(const char *name, const char *scalar, uint32_t ticks)
 {
     const uint32_t per_step =
@@ -251,6 +283,13 @@ int main(void)
         (void)measure_q(lag);
         start_q();
         report_as(lag ? "paper-lag" : "paper", "fixed", measure_q(lag));
+    }
+    for (int lag = 0; lag < 2; lag++) {
+        start_q(); /* the commands */
+        start_rq();
+        (void)measure_rq(lag);
+        start_rq();
+        report_as(lag ? "rigid-lag" : "rigid", "fixed", measure_rq(lag));
     }
 #else
     static const struct {

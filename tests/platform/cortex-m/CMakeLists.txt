@@ -53,10 +53,11 @@ set(machine_cortex-m0-fixed microbit)
 # Instruction budgets per RK4 step (the issue's), "case=limit;..." with the bench image's case
 # names; reported elsewhere. The motor-lag steps are what a flight controller always runs.
 set(budget_cortex-m4f "paper=1000;rigid=1200;paper-lag=1150;rigid-lag=1300")
-# The fixed-point steps: guards against regressions at today's figures (5,696 and 26,911
-# instructions per step), not the issue's targets (M3 paper 2,500: README "Fixed point").
-set(budget_cortex-m3-fixed "paper=5900;paper-lag=5900")
-set(budget_cortex-m0-fixed "paper=28000;paper-lag=28000")
+# The fixed-point steps: rigid-lag at the issue's targets (M3 5,000, M0 12,000); the paper
+# steps guarded against regressions at today's figures (5,696 and 26,911 instructions per
+# step), which are not the issue's target (M3 paper 2,500: README "Fixed point").
+set(budget_cortex-m3-fixed "paper=5900;paper-lag=5900;rigid=3300;rigid-lag=5000")
+set(budget_cortex-m0-fixed "paper=28000;paper-lag=28000;rigid=9000;rigid-lag=12000")
 
 foreach(preset ${presets})
   set(bin ${CMAKE_BINARY_DIR}/cortex-m/${preset})
