@@ -8,6 +8,11 @@ elseif(QS_SCALAR STREQUAL "fixed")
 else()
   set(QS_SCALAR_FLOAT 0)
 endif()
+if(QS_FIXED OR NOT CMAKE_CROSSCOMPILING)
+  set(QS_VEHICLE_FIXED 1)
+else()
+  set(QS_VEHICLE_FIXED 0)
+endif()
 configure_file(include/qs/config.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/qs/config.h @ONLY)
 
 add_library(qs_core STATIC

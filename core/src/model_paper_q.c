@@ -447,6 +447,7 @@ void qs_paper_q_step(qs_paper_q *m, const int32_t cmd[QS_ROTOR_COUNT])
         m->saturated_step = m->steps;
 }
 
+#if QS_VEHICLE_FIXED
 /*
  * The model's class (qs/vehicle.h): the integer state lives in v->m.q.paper; v->x mirrors
  * it after every step (each Q value converted once, exactly where the scalar holds it),
@@ -494,3 +495,4 @@ static qs_scalar vehicle_step(qs_vehicle *v, const qs_scalar omega_cmd_rad_s[QS_
 }
 
 const qs_model_class qs_model_paper_q = { QS_MODEL_PAPER, true, vehicle_init, vehicle_step };
+#endif

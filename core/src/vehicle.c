@@ -82,9 +82,13 @@ qs_err qs_vehicle_init_opts(qs_vehicle *v, qs_model_id id, const qs_params *p,
 #endif
     const qs_model_class *cls;
     if (o.fixed) {
+#if QS_VEHICLE_FIXED
         if (id == QS_MODEL_RIGID)
             return QS_ERR_NOT_FIXED;
         cls = &qs_model_paper_q;
+#else
+        return QS_ERR_NOT_FIXED; /* a floating-point cross build: no fixed backend linked */
+#endif
     } else {
 #if QS_FIXED
         cls = NULL;

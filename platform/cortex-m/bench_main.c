@@ -167,6 +167,7 @@ static uint32_t measure(bool busy)
 }
 #endif
 
+#if QS_FIXED
 /* The fixed-point paper model from the same start as start(QS_MODEL_PAPER). */
 static qs_paper_q pq;
 static int32_t cmd_qa[QS_ROTOR_COUNT], cmd_qb[QS_ROTOR_COUNT];
@@ -200,7 +201,6 @@ static uint32_t measure_q(bool busy)
     return (uint32_t)(cm_systick_cycles() - t0);
 }
 
-#if QS_FIXED
 /* The fixed-point rigid model from the same start as start(QS_MODEL_RIGID): paper-table1,
    ground on, airborne 10 m up, tilted and rotating. */
 static qs_rigid_q rq;

@@ -229,6 +229,7 @@ static uint64_t hash_state(uint64_t h, const qs_scalar *x, size_t n)
     return h;
 }
 
+#if QS_VEHICLE_FIXED
 /* The fixed-point backend's own integer state (LSB first), every bit of it: its mirror in
    v->x is rounded to the scalar. */
 static uint64_t hash_q(uint64_t h, const int32_t *x, size_t n)
@@ -240,6 +241,7 @@ static uint64_t hash_q(uint64_t h, const int32_t *x, size_t n)
         }
     return h;
 }
+#endif
 
 int regress_step(regress_run *r)
 {
@@ -247,9 +249,11 @@ int regress_step(regress_run *r)
         (void)hal_loop_tick(&r->loop);
     else
         qs_vehicle_step(&r->vehicle, r->omega_cmd);
+#if QS_VEHICLE_FIXED
     if (r->vehicle.cls->fixed)
         r->hash = hash_q(r->hash, r->vehicle.m.q.paper.x, QS_PAPER_NX);
     else
+#endif
         r->hash = hash_state(r->hash, r->vehicle.x, qs_model_state_size(r->vehicle.model));
     if (r->sensed) {
         qs_sensor_truth t;

@@ -116,8 +116,10 @@ typedef struct qs_model_class {
 
 extern const qs_model_class qs_model_paper; /* defined in model_paper.c */
 extern const qs_model_class qs_model_rigid; /* defined in model_rigid.c */
+#if QS_VEHICLE_FIXED
 /* The paper model in fixed point (qs/model_paper_q.h), defined in model_paper_q.c. */
 extern const qs_model_class qs_model_paper_q;
+#endif
 
 /*
  * The fixed-point backend inside a vehicle: the integer model and the state it last
@@ -135,7 +137,9 @@ typedef struct qs_vehicle {
     union {
         qs_paper_model paper;
         qs_rigid_model rigid;
-        qs_vehicle_q q; /* cls->fixed */
+#if QS_VEHICLE_FIXED
+        qs_vehicle_q q; /* cls->fixed (not in the floating-point cross builds) */
+#endif
     } m;
     qs_rotor_lag lag;
     qs_rk4 rk4;
