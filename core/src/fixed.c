@@ -244,31 +244,6 @@ int32_t qs_q_sqrt(int32_t x, unsigned frac_bits, qs_q_status *st)
     return (int32_t)r;
 }
 
-/* Leading zeros of v != 0 (no CLZ instruction on Cortex-M0, and no libgcc call). */
-static inline unsigned qs_q_clz32_(uint32_t v)
-{
-    unsigned n = 0;
-    if (v < UINT32_C(0x10000)) {
-        n += 16u;
-        v <<= 16;
-    }
-    if (v < UINT32_C(0x1000000)) {
-        n += 8u;
-        v <<= 8;
-    }
-    if (v < UINT32_C(0x10000000)) {
-        n += 4u;
-        v <<= 4;
-    }
-    if (v < UINT32_C(0x40000000)) {
-        n += 2u;
-        v <<= 2;
-    }
-    if (v < UINT32_C(0x80000000))
-        n += 1u;
-    return n;
-}
-
 int32_t qs_q_recip(int32_t x, unsigned in_frac, unsigned out_frac, qs_q_status *st)
 {
     if (x == 0 || in_frac > 62u || out_frac > 62u || in_frac + out_frac > 62u) {
@@ -289,7 +264,7 @@ int32_t qs_q_recip(int32_t x, unsigned in_frac, unsigned out_frac, qs_q_status *
        y (2 - M y) (the relative error squares: 3.5e-3, 1.2e-5, 1.5e-10, plus ~2^-29 of
        truncation). M y0 <= 18/17, and after a step y <= 2^30/M <= 2^31 (Newton for 1/M
        never overshoots; truncation only lowers y), so no product or difference overflows. */
-    const unsigned n = qs_q_clz32_(ax);
+    const unsigned n = qs_q_clz32(ax);
     const uint32_t m = ax << n;
     uint32_t y = UINT32_C(3031741621) - (uint32_t)(((uint64_t)UINT32_C(2021161080) * m) >> 32);
     for (unsigned it = 0; it < 3u; it++) {

@@ -388,38 +388,13 @@ static void rot_matrix(const int32_t *qv, int32_t r[3][3])
     r[2][2] = (int32_t)(one - rsh(xx + yy, 29));
 }
 
-/* Leading zeros of v != 0 (no CLZ on the M0; fixed.c's). */
-static unsigned clz32(uint32_t v)
-{
-    unsigned n = 0;
-    if (v < UINT32_C(0x10000)) {
-        n += 16u;
-        v <<= 16;
-    }
-    if (v < UINT32_C(0x1000000)) {
-        n += 8u;
-        v <<= 8;
-    }
-    if (v < UINT32_C(0x10000000)) {
-        n += 4u;
-        v <<= 4;
-    }
-    if (v < UINT32_C(0x40000000)) {
-        n += 2u;
-        v <<= 2;
-    }
-    if (v < UINT32_C(0x80000000))
-        n += 1u;
-    return n;
-}
-
 /* num / den in Q30 for 0 < num <= den (num > den: 1), division-free: den normalised to
    [2^30, 2^31), its reciprocal (qs_q_recip, correctly rounded) times num. */
 static int32_t ratio_q30(uint32_t num, uint32_t den, qs_q_status *st)
 {
     if (num >= den)
         return INT32_C(1) << 30;
-    const unsigned n = clz32(den);
+    const unsigned n = qs_q_clz32(den);
     /* den 2^(n-1) in [2^30, 2^31); num the same (below den) */
     const uint32_t d = n >= 1u ? den << (n - 1u) : den >> 1;
     const uint32_t u = n >= 1u ? num << (n - 1u) : num >> 1;

@@ -136,6 +136,31 @@ static inline uint64_t qs_q_umull(uint32_t a, uint32_t b)
 #endif
 }
 
+/* Leading zeros of v != 0 (no CLZ instruction on Cortex-M0, and no libgcc call). */
+static inline unsigned qs_q_clz32(uint32_t v)
+{
+    unsigned n = 0;
+    if (v < UINT32_C(0x10000)) {
+        n += 16u;
+        v <<= 16;
+    }
+    if (v < UINT32_C(0x1000000)) {
+        n += 8u;
+        v <<= 8;
+    }
+    if (v < UINT32_C(0x10000000)) {
+        n += 4u;
+        v <<= 4;
+    }
+    if (v < UINT32_C(0x40000000)) {
+        n += 2u;
+        v <<= 2;
+    }
+    if (v < UINT32_C(0x80000000))
+        n += 1u;
+    return n;
+}
+
 /*
  * a b 2^-shift rounded half up: floor((a b + 2^(shift-1)) / 2^shift), from the exact
  * 64-bit product, then clamped (QS_Q_ST_MUL). Q(fa) x Q(fb) -> Q(fa + fb - shift).
